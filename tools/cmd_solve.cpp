@@ -3,6 +3,7 @@
 #include "command_registry.h"
 #include "plot_script.h"
 
+#include "slipguard/core/error.h"
 #include "slipguard/graph/solve_run.h"
 #include "slipguard/io/solve_config.h"
 
@@ -21,6 +22,7 @@ struct SolveCliOptions {
   std::string mode;
   int frequencies = 0;
   bool noImu = false;
+  std::vector<int> imuSelect;
   bool plots = false;
 };
 
@@ -29,9 +31,12 @@ void runSolveCommand(const SolveCliOptions& o) {
   if (!o.out.empty()) config.outputDir = o.out;
   if (!o.mode.empty()) config.mode = o.mode;
   if (o.frequencies > 0) config.frequencies = o.frequencies;
+  if (o.noImu) config.imu.clear(), config.cluster.clear();
+  if (!o.imuSelect.empty()) {
+    if (config.imu.empty()) throw Error("--imu-select needs imu and cluster in the config", o.config);
+    config.imuSelect = o.imuSelect;
+  }
   WarningLog warnings;
-  if (!config.imu.empty() && !o.noImu)
-    warnings.warn("solve", "imu/cluster given, but the IMU factors are not built yet: GNSS-only solution");
   const graph::SolveRunReport r = graph::runSolve(config, warnings, cli::progressFor("solve"));
   std::printf("solve: %zu epochs: %zu fixed (%.1f %%), %zu float, %zu code only\n", r.epochs, r.fixedEpochs,
               r.epochs ? 100.0 * r.fixedEpochs / r.epochs : 0.0, r.floatEpochs, r.codeOnlyEpochs);
@@ -63,6 +68,8 @@ void setupSolve(CLI::App& app) {
   cmd->add_option("--frequencies", o->frequencies, "Bands per system: 1, 2 or 3 (overrides frequencies)")
       ->check(CLI::Range(1, 3));
   cmd->add_flag("--no-imu", o->noImu, "Ignore imu/cluster of the config (GNSS-only)");
+  cmd->add_option("--imu-select", o->imuSelect, "IMU ids of the cluster to fuse, e.g. 0,1,2,3 or 0 (overrides imu_select)")
+      ->delimiter(',');
   cmd->add_flag("--plots", o->plots, "Also write solution.png (tools/plot_solution.py, needs python3-matplotlib)");
   cmd->callback([o] { runSolveCommand(*o); });
 }

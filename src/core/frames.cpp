@@ -51,4 +51,14 @@ AzimuthElevation azimuthElevation(const Eigen::Vector3d& receiver, const Eigen::
   return ae;
 }
 
+LevelAttitude levelAttitude(const Eigen::Matrix3d& C_ecef_body, double lat, double lon) {
+  const Eigen::Matrix3d C = rotationEcefToEnu(lat, lon) * C_ecef_body;  // body -> ENU
+  LevelAttitude a;
+  a.pitch = std::asin(std::clamp(C(2, 0), -1.0, 1.0));
+  a.roll = std::atan2(C(2, 1), C(2, 2));
+  const double yawFromEast = std::atan2(C(1, 0), C(0, 0));
+  a.heading = std::fmod(M_PI / 2.0 - yawFromEast + 4.0 * M_PI, 2.0 * M_PI);
+  return a;
+}
+
 }  // namespace slipguard

@@ -71,8 +71,17 @@ SmootherResult runBatchSmoother(SessionProblem& problem, const SmootherOptions& 
   SmootherResult result;
   problem.setRobust(false);
   result.stages.push_back(runStage(problem, "float", options.maxIterations, progress));
+  // The IMU intervals were integrated with the alignment's bias; once the float solution has
+  // estimated the biases, those that moved far are integrated again (and once more after the
+  // robust stage, which can move them again).
+  result.repreintegrated += problem.repreintegrate();
   problem.setRobust(true);
   result.stages.push_back(runStage(problem, "float_robust", options.maxIterations, progress));
+  if (problem.hasImu()) {
+    const int again = problem.repreintegrate();
+    result.repreintegrated += again;
+    if (again > 0) result.stages.push_back(runStage(problem, "float_robust_reintegrated", options.maxIterations, progress));
+  }
 
   result.fixing = resolveBatchAmbiguities(problem, options.resolution);
   if (result.fixing.fixed) {
@@ -82,13 +91,16 @@ SmootherResult runBatchSmoother(SessionProblem& problem, const SmootherOptions& 
   for (const auto& stage : result.stages) result.converged = result.converged && stage.converged;
 
   const auto& states = problem.states();
+  result.imu = problem.hasImu();
   result.epochs.resize(states.size());
   std::vector<std::set<gnss::SatId>> satellites(states.size()), fixedSatellites(states.size());
   for (std::size_t k = 0; k < states.size(); ++k) {
     EpochSolution& e = result.epochs[k];
     e.time = states[k].time;
-    e.position = Eigen::Map<const Eigen::Vector3d>(states[k].position);
-    e.velocity = Eigen::Map<const Eigen::Vector3d>(states[k].velocity);
+    e.position = problem.antennaPosition(static_cast<int>(k));
+    e.velocity = problem.antennaVelocity(static_cast<int>(k));
+    e.attitude = Eigen::Quaterniond(Eigen::Map<const Eigen::Vector4d>(states[k].attitude)).normalized();
+    e.bias = Eigen::Map<const ins::ImuBias>(states[k].bias);
     e.quality = 4;
     e.ratio = result.fixing.ratio;
   }

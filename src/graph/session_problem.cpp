@@ -1,11 +1,16 @@
 #include "slipguard/graph/session_problem.h"
 
+#include "factors/antenna_lever_arm.h"
+#include "factors/attitude_prior_factor.h"
+#include "factors/bias_random_walk_factor.h"
 #include "factors/dd_ambiguity_hold_factor.h"
 #include "factors/dd_carrier_factor.h"
 #include "factors/dd_doppler_factor.h"
 #include "factors/dd_pseudorange_factor.h"
+#include "factors/imu_preintegration_factor.h"
 #include "factors/prior_factor.h"
 #include "factors/white_noise_acceleration_factor.h"
+#include "slipguard/core/earth.h"
 #include "slipguard/core/frames.h"
 
 #include <cmath>
@@ -31,6 +36,9 @@ const char* toString(FactorKind kind) {
     case FactorKind::Carrier: return "carrier";
     case FactorKind::Doppler: return "doppler";
     case FactorKind::Motion: return "motion";
+    case FactorKind::Imu: return "imu";
+    case FactorKind::BiasWalk: return "bias_walk";
+    case FactorKind::StatePrior: return "state_prior";
     case FactorKind::AmbiguityPrior: return "ambiguity_prior";
     case FactorKind::AmbiguityHold: return "hold";
   }
@@ -44,11 +52,17 @@ SessionProblem::SessionProblem(const Session& session, const SessionProblemOptio
   dopplerLoss_ = std::make_unique<ceres::LossFunctionWrapper>(nullptr, ceres::TAKE_OWNERSHIP);
   ceres::Problem::Options po;
   po.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  po.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  po.enable_fast_removal = hasImu();  // re-integrated IMU factors are replaced
   problem_ = std::make_unique<ceres::Problem>(po);
   initialiseStates();
   for (int k = 0; k < static_cast<int>(states_.size()); ++k) {
     addEpochFactors(k);
-    if (k > 0) addMotionFactor(k);
+    if (k > 0) hasImu() ? addImuFactors(k) : addMotionFactor(k);
+  }
+  if (hasImu()) {
+    for (auto& s : states_) problem_->SetManifold(s.attitude, &quaternionManifold_);
+    addInitialStatePriors();
   }
   addAmbiguityPriors();
 }
@@ -69,11 +83,24 @@ void SessionProblem::initialiseStates() {
     }
     Eigen::Map<Eigen::Vector3d>(s.velocity) = v;
   }
+  if (!hasImu()) return;
+  // IMU states: attitude from the alignment, the position moved from the antenna to the IMU.
+  alignment_ = alignImu(*options_.imu, session_, options_.alignment);
+  bodyRate_.resize(states_.size());
+  for (std::size_t k = 0; k < states_.size(); ++k) {
+    NavState& s = states_[k];
+    const Eigen::Quaterniond& q = alignment_.attitude[k];
+    Eigen::Map<Eigen::Vector4d>(s.attitude) = q.coeffs();
+    Eigen::Map<Eigen::Matrix<double, 6, 1>>(s.bias) = alignment_.bias;
+    Eigen::Map<Eigen::Vector3d>(s.position) -= q * options_.imu->leverArm;
+    bodyRate_[k] = options_.imu->nearest(s.time).omega_ib_b - alignment_.bias.head<3>();
+  }
 }
 
 void SessionProblem::addEpochFactors(int k) {
   const SessionEpoch& epoch = session_.epochs[static_cast<std::size_t>(k)];
   NavState& state = states_[static_cast<std::size_t>(k)];
+  const Eigen::Vector3d lever = hasImu() ? options_.imu->leverArm : Eigen::Vector3d::Zero();
   // Arcs first: every carrier single difference of the epoch, the references included.
   std::map<std::pair<gnss::SatId, std::string>, int> arcOf;
   for (const auto& c : epoch.carriers) arcOf[{c.sat, c.code}] = arcs_.observe(c, k, epoch.time);
@@ -100,25 +127,39 @@ void SessionProblem::addEpochFactors(int k) {
       record.signal = set.code;
       record.sigma = sigma;
       switch (set.observable) {
-        case DdObservable::Code:
+        case DdObservable::Code: {
           record.kind = FactorKind::Code;
-          record.block = problem_->AddResidualBlock(
-              factors::DoubleDifferencedPseudorangeFactor::Create(sats, observed, baseTerm, sigma), codeLoss_.get(),
-              state.position);
+          const factors::DoubleDifferencedPseudorangeFactor f(sats, observed, baseTerm, sigma);
+          record.block =
+              hasImu() ? problem_->AddResidualBlock(factors::LeverArmPseudorangeFactor::Create(f, lever), codeLoss_.get(),
+                                                    state.position, state.attitude)
+                       : problem_->AddResidualBlock(factors::DoubleDifferencedPseudorangeFactor::Create(sats, observed, baseTerm, sigma),
+                                                    codeLoss_.get(), state.position);
           break;
-        case DdObservable::Doppler:
+        }
+        case DdObservable::Doppler: {
           record.kind = FactorKind::Doppler;
-          record.block = problem_->AddResidualBlock(
-              factors::DoubleDifferencedDopplerFactor::Create(sats, observed, baseTerm, sigma), dopplerLoss_.get(),
-              state.position, state.velocity);
+          const factors::DoubleDifferencedDopplerFactor f(sats, observed, baseTerm, sigma);
+          record.block =
+              hasImu() ? problem_->AddResidualBlock(
+                             factors::LeverArmDopplerFactor::Create(f, lever, bodyRate_[static_cast<std::size_t>(k)]),
+                             dopplerLoss_.get(), state.position, state.velocity, state.attitude)
+                       : problem_->AddResidualBlock(factors::DoubleDifferencedDopplerFactor::Create(sats, observed, baseTerm, sigma),
+                                                    dopplerLoss_.get(), state.position, state.velocity);
           break;
+        }
         case DdObservable::Carrier: {
           record.kind = FactorKind::Carrier;
           record.arc = arcOf.at({set.sats[i], set.code});
           record.refArc = arcOf.at({set.reference, set.code});
-          record.block = problem_->AddResidualBlock(
-              factors::DoubleDifferencedCarrierFactor::Create(sats, observed, baseTerm, set.wavelength, sigma),
-              carrierLoss_.get(), state.position, ambiguity(record.arc), ambiguity(record.refArc));
+          const factors::DoubleDifferencedCarrierFactor f(sats, observed, baseTerm, set.wavelength, sigma);
+          record.block =
+              hasImu() ? problem_->AddResidualBlock(factors::LeverArmCarrierFactor::Create(f, lever), carrierLoss_.get(),
+                                                    state.position, state.attitude, ambiguity(record.arc),
+                                                    ambiguity(record.refArc))
+                       : problem_->AddResidualBlock(
+                             factors::DoubleDifferencedCarrierFactor::Create(sats, observed, baseTerm, set.wavelength, sigma),
+                             carrierLoss_.get(), state.position, ambiguity(record.arc), ambiguity(record.refArc));
           break;
         }
       }
@@ -140,6 +181,90 @@ void SessionProblem::addMotionFactor(int k) {
       factors::WhiteNoiseAccelerationFactor::Create(dt, options_.motionQHorizontal, options_.motionQVertical, R_ecef_enu),
       nullptr, a.position, a.velocity, b.position, b.velocity);
   factors_.push_back(record);
+}
+
+ceres::CostFunction* SessionProblem::imuFactorFor(int k, const ins::ImuBias& bias) {
+  const NavState& a = states_[static_cast<std::size_t>(k - 1)];
+  const NavState& b = states_[static_cast<std::size_t>(k)];
+  auto pre = std::make_shared<ins::ImuPreintegration>(
+      ins::preintegrate(options_.imu->samples, a.time, b.time, bias, options_.imu->noise));
+  const Eigen::Vector3d mid =
+      0.5 * (Eigen::Map<const Eigen::Vector3d>(a.position) + Eigen::Map<const Eigen::Vector3d>(b.position));
+  return factors::ImuPreintegrationFactor::Create(std::move(pre), normalGravityEcef(mid));
+}
+
+void SessionProblem::addImuFactors(int k) {
+  NavState& a = states_[static_cast<std::size_t>(k - 1)];
+  NavState& b = states_[static_cast<std::size_t>(k)];
+  FactorRecord record;
+  record.kind = FactorKind::Imu;
+  record.epoch = k;
+  record.block = problem_->AddResidualBlock(imuFactorFor(k, Eigen::Map<const ins::ImuBias>(a.bias)), nullptr,
+                                            a.position, a.attitude, a.velocity, a.bias, b.position, b.attitude,
+                                            b.velocity);
+  imuFactorOf_.resize(states_.size(), 0);
+  imuFactorOf_[static_cast<std::size_t>(k)] = factors_.size();
+  factors_.push_back(record);
+  preintegrationBias_.resize(states_.size(), ins::ImuBias::Zero());
+  preintegrationBias_[static_cast<std::size_t>(k)] = Eigen::Map<const ins::ImuBias>(a.bias);
+
+  record.kind = FactorKind::BiasWalk;
+  record.block = problem_->AddResidualBlock(
+      new factors::BiasRandomWalkFactor(b.time - a.time, options_.imu->gyroRandomWalk, options_.imu->accelRandomWalk),
+      nullptr, a.bias, b.bias);
+  factors_.push_back(record);
+}
+
+void SessionProblem::addInitialStatePriors() {
+  NavState& s = states_.front();
+  FactorRecord record;
+  record.kind = FactorKind::StatePrior;
+  record.epoch = 0;
+  const Eigen::Quaterniond q(Eigen::Map<const Eigen::Vector4d>(s.attitude));
+  record.block =
+      problem_->AddResidualBlock(factors::AttitudePriorFactor::Create(q, options_.initialAttitudeSigma), nullptr, s.attitude);
+  factors_.push_back(record);
+  Eigen::Matrix<double, 6, 1> sigma;
+  sigma << Eigen::Vector3d::Constant(options_.initialGyroBiasSigma), Eigen::Vector3d::Constant(options_.initialAccelBiasSigma);
+  const Eigen::VectorXd mean = Eigen::Map<const Eigen::Matrix<double, 6, 1>>(s.bias);
+  record.block = problem_->AddResidualBlock(
+      new factors::PriorFactor(mean, Eigen::MatrixXd(sigma.cwiseInverse().asDiagonal())), nullptr, s.bias);
+  factors_.push_back(record);
+}
+
+int SessionProblem::repreintegrate() {
+  int count = 0;
+  for (int k = 1; k < static_cast<int>(states_.size()) && hasImu(); ++k) {
+    const ins::ImuBias now = Eigen::Map<const ins::ImuBias>(states_[static_cast<std::size_t>(k - 1)].bias);
+    const ins::ImuBias& lin = preintegrationBias_[static_cast<std::size_t>(k)];
+    if ((now.head<3>() - lin.head<3>()).cwiseAbs().maxCoeff() < options_.repreintegrateGyroBias &&
+        (now.tail<3>() - lin.tail<3>()).cwiseAbs().maxCoeff() < options_.repreintegrateAccelBias)
+      continue;
+    FactorRecord& record = factors_[imuFactorOf_[static_cast<std::size_t>(k)]];
+    problem_->RemoveResidualBlock(record.block);
+    NavState& a = states_[static_cast<std::size_t>(k - 1)];
+    NavState& b = states_[static_cast<std::size_t>(k)];
+    record.block = problem_->AddResidualBlock(imuFactorFor(k, now), nullptr, a.position, a.attitude, a.velocity, a.bias,
+                                              b.position, b.attitude, b.velocity);
+    preintegrationBias_[static_cast<std::size_t>(k)] = now;
+    ++count;
+  }
+  return count;
+}
+
+Eigen::Vector3d SessionProblem::antennaPosition(int k) const {
+  const NavState& s = states_[static_cast<std::size_t>(k)];
+  const Eigen::Vector3d p = Eigen::Map<const Eigen::Vector3d>(s.position);
+  if (!hasImu()) return p;
+  return p + Eigen::Quaterniond(Eigen::Map<const Eigen::Vector4d>(s.attitude)) * options_.imu->leverArm;
+}
+
+Eigen::Vector3d SessionProblem::antennaVelocity(int k) const {
+  const NavState& s = states_[static_cast<std::size_t>(k)];
+  Eigen::Vector3d v;
+  if (!hasImu()) return Eigen::Map<const Eigen::Vector3d>(s.velocity);
+  factors::antennaVelocity(s.velocity, s.attitude, options_.imu->leverArm, bodyRate_[static_cast<std::size_t>(k)], v.data());
+  return v;
 }
 
 void SessionProblem::addAmbiguityPriors() {
@@ -231,10 +356,13 @@ const ceres::LossFunction* SessionProblem::lossOf(FactorKind kind) const {
 
 FactorResidual SessionProblem::evaluate(const FactorRecord& factor) const {
   double cost = 0;
-  double residuals[6] = {0, 0, 0, 0, 0, 0};
+  double residuals[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0};
   problem_->EvaluateResidualBlock(factor.block, false, &cost, residuals, nullptr);
   FactorResidual out;
-  out.normalized = factor.kind == FactorKind::Motion ? std::sqrt(2.0 * cost) : residuals[0];
+  // Factors of several residuals report the norm of their whitened residual vector.
+  const bool vector = factor.kind == FactorKind::Motion || factor.kind == FactorKind::Imu ||
+                      factor.kind == FactorKind::BiasWalk || factor.kind == FactorKind::StatePrior;
+  out.normalized = vector ? std::sqrt(2.0 * cost) : residuals[0];
   out.residual = out.normalized * factor.sigma;
   if (const ceres::LossFunction* loss = lossOf(factor.kind); loss && robust_) {
     double rho[3];

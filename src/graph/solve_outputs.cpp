@@ -1,5 +1,6 @@
 #include "slipguard/graph/solve_outputs.h"
 
+#include "slipguard/core/constants.h"
 #include "slipguard/core/frames.h"
 #include "slipguard/io/atomic_file.h"
 #include "slipguard/io/pos_file.h"
@@ -41,7 +42,8 @@ void writeSolutionPos(std::ostream& out, const SmootherResult& result, const io:
   std::vector<std::string> header{"program   : slipguard " SLIPGUARD_VERSION " solve (batch factor-graph smoother)",
                                   "inp file  : " + config.rover, "inp file  : " + config.base};
   for (const auto& n : config.nav) header.push_back("inp file  : " + n);
-  header.push_back("pos mode  : Kinematic (batch smoother, white-noise acceleration)");
+  header.push_back(result.imu ? "pos mode  : Kinematic (batch smoother, preintegrated IMU factors)"
+                              : "pos mode  : Kinematic (batch smoother, white-noise acceleration)");
   header.push_back("freqs     : " + std::to_string(config.frequencies));
   header.push_back("elev mask : " + fmt("%.1f deg", config.elevationMaskDeg));
   header.push_back("navi sys  : " + config.systems);
@@ -51,15 +53,27 @@ void writeSolutionPos(std::ostream& out, const SmootherResult& result, const io:
 }
 
 void writeStatesCsv(std::ostream& out, const SmootherResult& result) {
-  out << "gpst,x,y,z,vx,vy,vz,sdx,sdy,sdz,q,ns,carrier_dd,fixed_dd\n";
+  out << "gpst,x,y,z,vx,vy,vz,sdx,sdy,sdz,q,ns,carrier_dd,fixed_dd";
+  if (result.imu) out << ",qw,qx,qy,qz,roll_deg,pitch_deg,heading_deg,bgx,bgy,bgz,bax,bay,baz";
+  out << '\n';
   char buf[320];
   for (const auto& e : result.epochs) {
-    std::snprintf(buf, sizeof buf, "%s,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%d,%d,%d,%d\n",
+    std::snprintf(buf, sizeof buf, "%s,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%d,%d,%d,%d",
                   e.time.toString().c_str(), e.position.x(), e.position.y(), e.position.z(), e.velocity.x(),
                   e.velocity.y(), e.velocity.z(), std::sqrt(e.positionCovariance(0, 0)),
                   std::sqrt(e.positionCovariance(1, 1)), std::sqrt(e.positionCovariance(2, 2)), e.quality, e.satellites,
                   e.carrierDds, e.fixedDds);
     out << buf;
+    if (result.imu) {
+      const Geodetic g = ecefToGeodetic(e.position);
+      const LevelAttitude a = levelAttitude(e.attitude.toRotationMatrix(), g.lat, g.lon);
+      std::snprintf(buf, sizeof buf, ",%.9f,%.9f,%.9f,%.9f,%.4f,%.4f,%.4f,%.4e,%.4e,%.4e,%.4e,%.4e,%.4e", e.attitude.w(),
+                    e.attitude.x(), e.attitude.y(), e.attitude.z(), a.roll * constants::kRadToDeg,
+                    a.pitch * constants::kRadToDeg, a.heading * constants::kRadToDeg, e.bias[0], e.bias[1], e.bias[2],
+                    e.bias[3], e.bias[4], e.bias[5]);
+      out << buf;
+    }
+    out << '\n';
   }
 }
 
@@ -168,6 +182,26 @@ io::JsonObject solveSummary(const Session& session, const SessionProblem& proble
       .add("solver", stages)
       .add("timings", timing)
       .add("warnings", warningCounts);
+  if (problem.hasImu()) {
+    const ImuSession& imu = *problem.imuSession();
+    const ImuAlignment& a = problem.alignment();
+    std::string ids;
+    for (const int id : imu.imusFused) ids += (ids.empty() ? "" : ",") + std::to_string(id);
+    j.add("imu", io::JsonObject()
+                     .add("imus_fused", ids)
+                     .add("faults_excluded", imu.faultsExcluded)
+                     .add("gyro_white_rad_per_sqrt_s", imu.noise.gyroWhite.mean())
+                     .add("accel_white_mps_per_sqrt_s", imu.noise.accelWhite.mean())
+                     .add("gyro_bias_random_walk", imu.gyroRandomWalk.mean())
+                     .add("accel_bias_random_walk", imu.accelRandomWalk.mean())
+                     .add("noise_model", config.imuNoise.empty() ? std::string("static stretches of the log") : config.imuNoise)
+                     .add("lever_arm_m", io::JsonObject().add("x", imu.leverArm.x()).add("y", imu.leverArm.y()).add("z", imu.leverArm.z()))
+                     .add("static_start_s", a.staticSeconds)
+                     .add("alignment_intervals", a.intervals)
+                     .add("alignment_window_s", a.windowSeconds)
+                     .add("heading_observed_at_alignment", a.headingObserved)
+                     .add("repreintegrated", result.repreintegrated));
+  }
   return j;
 }
 

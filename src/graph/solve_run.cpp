@@ -1,14 +1,36 @@
 #include "slipguard/graph/solve_run.h"
 
 #include "slipguard/core/error.h"
+#include "slipguard/graph/imu_session.h"
 #include "slipguard/graph/solve_outputs.h"
 
 #include <chrono>
+#include <optional>
 
 namespace slipguard::graph {
 namespace {
 double since(std::chrono::steady_clock::time_point t) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+}
+
+// The solve covers the GNSS epochs inside the IMU's span (imu_session.h): the others are dropped
+// and counted; no overlap at all is an error.
+void keepEpochsInsideImuSpan(Session& session, const ImuSession& imu, const io::SolveConfig& config,
+                             WarningLog& warnings) {
+  std::vector<SessionEpoch> kept;
+  for (auto& e : session.epochs) {
+    if (e.time - imu.first() >= 0.0 && imu.last() - e.time >= 0.0) {
+      kept.push_back(std::move(e));
+    } else {
+      warnings.warn(kWarnOutsideImuSpan, "GNSS epoch " + e.time.toString(1) + " is outside the IMU log's span " +
+                                             imu.first().toString(1) + " to " + imu.last().toString(1) + ": not solved");
+    }
+  }
+  if (kept.size() < 2)
+    throw Error("the IMU log (" + imu.first().toString(1) + " to " + imu.last().toString(1) +
+                    ") overlaps fewer than two GNSS epochs of the session",
+                config.imu);
+  session.epochs = std::move(kept);
 }
 }  // namespace
 
@@ -18,11 +40,17 @@ SolveRunReport runSolve(const io::SolveConfig& config, WarningLog& warnings, con
                 config.path);
   const auto start = std::chrono::steady_clock::now();
   SolveTimings timings;
-  const Session session = readSession(config, warnings, progress);
+  Session session = readSession(config, warnings, progress);
+  std::optional<ImuSession> imu;
+  if (!config.imu.empty()) {
+    imu = readImuSession(config, warnings, progress);
+    keepEpochsInsideImuSpan(session, *imu, config, warnings);
+  }
   timings.readSeconds = since(start);
 
   auto t = std::chrono::steady_clock::now();
-  const SmootherOptions options = smootherOptions(config, session.interval);
+  SmootherOptions options = smootherOptions(config, session.interval);
+  if (imu) options.problem.imu = &*imu;
   SessionProblem problem(session, options.problem);
   timings.buildSeconds = since(t);
 

@@ -46,7 +46,7 @@ SolveConfig readSolveConfig(const std::string& path) {
   const YAML::Node root = loadYamlFile(path);
   if (!root.IsMap()) throw Error("expected a YAML map of keys (rover, base, nav, ...)", path);
   static const std::set<std::string> known{
-      "rover", "base", "nav", "base_position_ecef", "base_position_llh", "imu", "cluster", "imu_select", "mode",
+      "rover", "base", "nav", "base_position_ecef", "base_position_llh", "imu", "cluster", "imu_select", "imu_noise", "mode",
       "window_s", "systems", "frequencies", "elevation_mask_deg", "output_dir", "code_sigma_m", "carrier_sigma_m",
       "doppler_sigma_mps", "motion_q_horizontal", "motion_q_vertical", "max_gap_s", "ratio_threshold",
       "min_success_rate", "min_fixed_ambiguities", "min_fixed_per_epoch", "max_fixed_sigma_m", "max_iterations"};
@@ -91,6 +91,10 @@ SolveConfig readSolveConfig(const std::string& path) {
 
   if (root["imu"]) c.imu = inputFile(root, "imu", path);
   if (root["cluster"]) c.cluster = inputFile(root, "cluster", path);
+  if (root["imu_noise"]) c.imuNoise = inputFile(root, "imu_noise", path);
+  if (c.imu.empty() != c.cluster.empty())
+    throw Error("give both 'imu' (the IMU log) and 'cluster' (its cluster.yaml), or neither", path,
+                lineOf(root[c.imu.empty() ? "cluster" : "imu"]));
   if (root["imu_select"]) {
     const YAML::Node s = root["imu_select"];
     if (!s.IsSequence()) throw Error("'imu_select': expected a list of IMU ids", path, lineOf(s));

@@ -27,4 +27,13 @@ struct AzimuthElevation {
 };
 AzimuthElevation azimuthElevation(const Eigen::Vector3d& receiver, const Eigen::Vector3d& target);
 
+/// Attitude of a body relative to the local level (ENU) at (lat, lon), for people: roll about the
+/// body x axis and pitch of the body x axis above the horizontal (rad), heading of the body x
+/// axis clockwise from north (rad, [0, 2 pi)); from the ZYX decomposition of C_enu_body, for a
+/// body whose z axis points up when level (the board frame of DESIGN.md).
+struct LevelAttitude {
+  double roll = 0.0, pitch = 0.0, heading = 0.0;
+};
+LevelAttitude levelAttitude(const Eigen::Matrix3d& C_ecef_body, double lat, double lon);
+
 }  // namespace slipguard

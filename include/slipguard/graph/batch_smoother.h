@@ -32,6 +32,9 @@ struct EpochSolution {
   int satellites = 0;     // satellites in the epoch's double differences (references included)
   int carrierDds = 0, fixedDds = 0;
   double ratio = 0;
+  // IMU sessions: the board's attitude body->ECEF and the fused IMU's biases.
+  Eigen::Quaterniond attitude = Eigen::Quaterniond::Identity();
+  ins::ImuBias bias = ins::ImuBias::Zero();
 };
 
 struct SolverStage {
@@ -50,6 +53,8 @@ struct SmootherResult {
   bool covarianceComputed = true;  // the positions' marginal covariance (else no epoch is fixed)
   std::size_t outliersDownWeighted = 0;  // code/carrier/Doppler factors with robust weight < 0.5
   double covarianceSeconds = 0;
+  int repreintegrated = 0;  // IMU intervals integrated again at a new bias
+  bool imu = false;         // the states carry attitude and biases
 };
 
 struct SmootherOptions {

@@ -3,8 +3,10 @@
 // one float SD ambiguity per arc, and the factors of factors/ between them:
 //   DD pseudorange (Huber) and DD carrier (Cauchy) per satellite pair and epoch,
 //   DD Doppler per satellite pair and epoch (velocity),
-//   white-noise-acceleration motion between consecutive states (GNSS-only; the IMU issue
-//   replaces it with preintegrated IMU factors on the same states),
+//   between consecutive states: white-noise-acceleration motion (GNSS-only), or, with an IMU
+//   session, a preintegrated IMU factor and a bias random walk; the GNSS factors then carry the
+//   antenna lever arm (the states are at the fused IMU) and the first state has weak priors on
+//   its attitude and biases (a heading the data never observes stays defined),
 //   a weak prior on every SD ambiguity: the common shift of all SD ambiguities of a system and
 //   signal is unobservable in double differences; the prior (sigma 100 cycles, centred at
 //   phase - code) pins it without biasing any double difference measurably,
@@ -13,10 +15,13 @@
 // epoch-level decisions. The problem stays banded in time: every factor touches the states of
 // one or two consecutive epochs and the arcs observed there.
 #include "slipguard/graph/ambiguity_arc.h"
+#include "slipguard/graph/imu_alignment.h"
+#include "slipguard/graph/imu_session.h"
 #include "slipguard/graph/session_observations.h"
 #include "slipguard/io/progress.h"
 
 #include <ceres/ceres.h>
+#include <ceres/manifold.h>
 
 #include <memory>
 #include <string>
@@ -24,14 +29,18 @@
 
 namespace slipguard::graph {
 
-/// The state at one GNSS epoch. GNSS-only: antenna position and velocity (ECEF).
+/// The state at one GNSS epoch: position and velocity (ECEF) of the antenna (GNSS-only) or of
+/// the fused IMU; with an IMU also the attitude body->ECEF (Eigen quaternion order x, y, z, w)
+/// and the biases [gyro rad/s, accel m/s^2] (parameter blocks only in IMU sessions).
 struct NavState {
   GpsTime time;
   double position[3] = {0, 0, 0};
   double velocity[3] = {0, 0, 0};
+  double attitude[4] = {0, 0, 0, 1};
+  double bias[6] = {0, 0, 0, 0, 0, 0};
 };
 
-enum class FactorKind { Code, Carrier, Doppler, Motion, AmbiguityPrior, AmbiguityHold };
+enum class FactorKind { Code, Carrier, Doppler, Motion, Imu, BiasWalk, StatePrior, AmbiguityPrior, AmbiguityHold };
 const char* toString(FactorKind kind);
 
 struct FactorRecord {
@@ -52,6 +61,16 @@ struct SessionProblemOptions {
   double carrierCauchyC = 3.0;         // in sigmas
   double dopplerHuberK = 3.0;
   double holdSigma = 1e-3;             // cycles
+  // IMU session (nullptr: GNSS-only). It must outlive the problem.
+  const ImuSession* imu = nullptr;
+  ImuAlignmentOptions alignment;
+  Eigen::Vector3d initialAttitudeSigma = Eigen::Vector3d(0.1, 0.1, 0.5);  // rad, body axes (weak)
+  double initialGyroBiasSigma = 0.005;   // rad/s (1000 deg/h: far wider than a calibrated MPU6050)
+  double initialAccelBiasSigma = 0.2;    // m/s^2 (20 mg)
+  // Re-integrate an interval when the bias estimate has moved this far from its linearisation
+  // point (the first-order correction is then no longer good to a small fraction of a sigma).
+  double repreintegrateGyroBias = 2e-4;  // rad/s
+  double repreintegrateAccelBias = 0.02; // m/s^2
 };
 
 /// A factor's residual after a solve: unwhitened (its own units), normalised (in sigmas),
@@ -77,6 +96,16 @@ class SessionProblem {
                                const std::string& stage = "solve");
   FactorResidual evaluate(const FactorRecord& factor) const;
 
+  bool hasImu() const { return options_.imu != nullptr; }
+  const ImuSession* imuSession() const { return options_.imu; }
+  const ImuAlignment& alignment() const { return alignment_; }
+  /// Re-integrates the IMU intervals whose bias moved beyond the options' thresholds from the
+  /// linearisation point and replaces their factors; returns how many.
+  int repreintegrate();
+  /// The antenna phase centre (ECEF) of state k: the state itself without IMU.
+  Eigen::Vector3d antennaPosition(int k) const;
+  Eigen::Vector3d antennaVelocity(int k) const;
+
   ceres::Problem& problem() { return *problem_; }
   const Session& session() const { return session_; }
   std::vector<NavState>& states() { return states_; }
@@ -91,6 +120,9 @@ class SessionProblem {
   void initialiseStates();
   void addEpochFactors(int k);
   void addMotionFactor(int k);
+  void addImuFactors(int k);
+  void addInitialStatePriors();
+  ceres::CostFunction* imuFactorFor(int k, const ins::ImuBias& bias);
   void addAmbiguityPriors();
   const ceres::LossFunction* lossOf(FactorKind kind) const;
 
@@ -98,11 +130,16 @@ class SessionProblem {
   SessionProblemOptions options_;
   std::vector<NavState> states_;
   AmbiguityArcs arcs_;
+  ceres::EigenQuaternionManifold quaternionManifold_;  // for every attitude block; outlives the problem
   // Loss wrappers outlive the problem (declared before it): the problem does not own them.
   std::unique_ptr<ceres::LossFunctionWrapper> codeLoss_, carrierLoss_, dopplerLoss_;
   std::unique_ptr<ceres::Problem> problem_;
   std::vector<FactorRecord> factors_;
   bool robust_ = false;
+  ImuAlignment alignment_;
+  std::vector<ins::ImuBias> preintegrationBias_;  // linearisation bias of the IMU factor ending at state k
+  std::vector<std::size_t> imuFactorOf_;  // index into factors_ of the IMU factor ending at state k
+  std::vector<Eigen::Vector3d> bodyRate_;  // bias-corrected w_ib_b at each epoch (lever-arm velocity)
 };
 
 }  // namespace slipguard::graph

@@ -19,7 +19,8 @@ struct SolveConfig {
   std::vector<std::string> nav;
   std::optional<Eigen::Vector3d> basePositionEcef;  // default: the base file's APPROX POSITION
   std::string imu, cluster;                         // empty: GNSS-only
-  std::vector<int> imuSelect;
+  std::vector<int> imuSelect;                       // empty: every IMU of the cluster
+  std::string imuNoise;  // noise model YAML (`fuse --noise`); empty: from the log's static stretches
 
   // What to solve.
   std::string mode = "batch";     // batch | window

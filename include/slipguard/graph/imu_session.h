@@ -1,0 +1,60 @@
+#pragma once
+// The IMU side of a solve: the cluster log fused into the virtual IMU (imu/ ClusterFusion with
+// its fault exclusion, `imu_select` choosing the IMUs), the noise model the factors are given,
+// and the antenna lever arm from the fused IMU.
+//
+// Noise model: `imu_noise: NOISE.yaml` (as `slipguard fuse --noise` writes it), or, without it,
+// the same Allan analysis `fuse --noise` runs, on the log's static stretches: measured, not
+// datasheet constants. A log with no static stretch and no imu_noise is an error.
+//
+// Span: the solve covers the GNSS epochs inside the fused IMU's span. An IMU log that starts
+// late or stops early is not an error: the epochs outside are dropped with a counted warning
+// (kWarnOutsideImuSpan), and a log that overlaps no GNSS epoch is an error. A gap inside the log
+// longer than maxBridgedGapS (no usable IMU at all) is an error naming the time: the
+// preintegration would bridge it with a straight line. The span is the fused samples' plus one
+// sample interval at each end (the end samples held), so an IMU log that starts with the GNSS
+// does cover its first epoch.
+#include "slipguard/core/time.h"
+#include "slipguard/core/warnings.h"
+#include "slipguard/imu/noise_model.h"
+#include "slipguard/ins/preintegration.h"
+#include "slipguard/io/progress.h"
+#include "slipguard/io/solve_config.h"
+
+#include <Eigen/Core>
+
+#include <vector>
+
+namespace slipguard::graph {
+
+inline constexpr const char* kWarnOutsideImuSpan = "gnss_epoch_outside_imu_span";
+inline constexpr const char* kWarnImuFault = "imu_fault_excluded";
+
+struct ImuSession {
+  std::vector<ins::InertialSample> samples;  // the virtual IMU, body (board) frame, SI, time ordered
+  ins::PreintegrationNoise noise;
+  Eigen::Vector3d gyroRandomWalk = Eigen::Vector3d::Zero();   // rad/s/sqrt(s)
+  Eigen::Vector3d accelRandomWalk = Eigen::Vector3d::Zero();  // m/s^2/sqrt(s)
+  Eigen::Vector3d leverArm = Eigen::Vector3d::Zero();  // antenna phase centre from the fused IMU, body frame
+  imu::ImuNoiseModel noiseModel;
+  std::vector<int> imusFused;
+  int faultsExcluded = 0;
+  double rateHz = 100.0;
+
+  GpsTime first() const { return samples.front().t; }
+  GpsTime last() const { return samples.back().t; }
+  /// The sample nearest to t (for the body rate of the lever-arm velocity).
+  const ins::InertialSample& nearest(const GpsTime& t) const;
+};
+
+struct ImuSessionOptions {
+  double maxBridgedGapS = 0.5;
+};
+
+/// Reads config.imu with config.cluster, fuses config.imuSelect (all when empty). Throws
+/// slipguard::Error (naming the file) for an id the cluster does not describe or the log does
+/// not contain, a log without samples, a missing noise model source, a gap inside the log.
+ImuSession readImuSession(const io::SolveConfig& config, WarningLog& warnings, const io::ProgressFn& progress = {},
+                          const ImuSessionOptions& options = {});
+
+}  // namespace slipguard::graph
