@@ -1,6 +1,7 @@
 #include "slipguard/io/truth_file.h"
 
 #include "slipguard/core/error.h"
+#include "slipguard/io/atomic_file.h"
 #include "slipguard/io/csv.h"
 
 #include <algorithm>
@@ -73,6 +74,15 @@ std::vector<SlipTruth> readSlipsTruthCsv(const std::string& path) {
     slips.push_back(s);
   }
   return slips;
+}
+
+void writeSlipsTruthCsv(const std::string& path, const std::vector<SlipTruth>& slips) {
+  AtomicFile file(path);
+  std::ostream& out = file.stream();
+  out << "gpst,sat,signal,cycles,lli,kind\n";
+  for (const SlipTruth& s : slips)
+    out << s.time.toString(3) << "," << s.sat << "," << s.signal << "," << s.cycles << "," << s.lli << "," << s.kind << "\n";
+  file.commit();
 }
 
 }  // namespace slipguard::io

@@ -38,5 +38,7 @@ struct SlipTruth {
 
 /// Reads slips_truth.csv (`gpst,sat,signal,cycles,lli,kind`).
 std::vector<SlipTruth> readSlipsTruthCsv(const std::string& path);
+/// Writes slips_truth.csv in the given order, through io::AtomicFile (renamed when complete).
+void writeSlipsTruthCsv(const std::string& path, const std::vector<SlipTruth>& slips);
 
 }  // namespace slipguard::io
