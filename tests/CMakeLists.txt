@@ -30,7 +30,7 @@ slipguard_test_suite(ins slipguard_ins slipguard_imu)
 slipguard_test_suite(sim slipguard_sim slipguard_ins slipguard_imu slipguard_gnss)
 slipguard_test_suite(factors slipguard_factors)
 slipguard_test_suite(graph slipguard_graph)
-slipguard_test_suite(cli slipguard_io)
+slipguard_test_suite(cli slipguard_gnss slipguard_io)  # gnss: the inject-slips tests read RINEX
 foreach(suite test_cli test_graph)
   if(TARGET ${suite})
     add_dependencies(${suite} slipguard)  # these tests run the binary
