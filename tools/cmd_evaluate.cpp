@@ -1,10 +1,12 @@
 // `slipguard evaluate`: scores a solution (.pos) against truth (truth.csv or a fixed point) and,
-// optionally, the slip decisions (slips.csv) against slips_truth.csv. Prints one JSON object.
+// optionally, the slip decisions (slips.csv) against slips_truth.csv, by slip size and (with the
+// rover's observations) reacquisitions by outage length. Prints one JSON object.
 #include "command_registry.h"
 
 #include "slipguard/core/constants.h"
 #include "slipguard/core/error.h"
 #include "slipguard/core/frames.h"
+#include "slipguard/gnss/carrier_outages.h"
 #include "slipguard/io/pos_file.h"
 #include "slipguard/io/solution_scoring.h"
 #include "slipguard/io/truth_file.h"
@@ -21,7 +23,7 @@ namespace {
 using namespace slipguard;
 
 struct EvaluateOptions {
-  std::string solution, truthCsv, slips, slipsTruth;
+  std::string solution, truthCsv, slips, slipsTruth, rover;
   std::vector<double> truthLlh, truthEcef;
 };
 
@@ -58,14 +60,37 @@ void runEvaluate(const EvaluateOptions& o) {
   const io::AccuracyScore a = io::scoreAccuracy(points, truthAt);
   if (a.epochs == 0) throw Error("no solution epoch falls inside the truth's time span", o.solution);
 
+  // Every input is read before the first character is printed: bad input prints no half JSON.
+  std::optional<io::SlipScore> slips;
+  if (!o.slips.empty()) {
+    std::optional<gnss::CarrierOutages> outages;
+    if (!o.rover.empty()) outages.emplace(o.rover);
+    io::OutageLookup outageOf;
+    if (outages) outageOf = [&outages](const io::SlipTruth& s) { return outages->before(s.sat, s.signal, s.time); };
+    slips = io::scoreSlips(io::readSlipsCsv(o.slips), io::readSlipsTruthCsv(o.slipsTruth), 0.5, outageOf);
+  }
+
   std::printf("{\"epochs\": %zu, \"fix_rate\": %.4f, \"h_rms_m\": %.4f, \"v_rms_m\": %.4f, \"h_p95_m\": %.4f, "
               "\"wrong_fix_rate\": %.4f",
               a.epochs, a.fixRate, a.horizontalRms, a.verticalRms, a.horizontalP95, a.wrongFixRate);
-  if (!o.slips.empty()) {
-    const io::SlipScore s = io::scoreSlips(io::readSlipsCsv(o.slips), io::readSlipsTruthCsv(o.slipsTruth));
+  if (slips) {
+    const io::SlipScore& s = *slips;
     std::printf(", \"injected\": %zu, \"detected\": %zu, \"repaired_exact\": %zu, \"false_alarms\": %zu, "
                 "\"missed\": %zu",
                 s.injected, s.detected, s.repairedExact, s.falseAlarms, s.missed);
+    std::printf(", \"by_size\": {");
+    for (int c = 0; c < 4; ++c)
+      std::printf("%s\"%s\": {\"injected\": %zu, \"detected\": %zu, \"repaired_exact\": %zu}", c ? ", " : "",
+                  io::kSlipSizeClasses[c], s.bySize[c].injected, s.bySize[c].detected, s.bySize[c].repairedExact);
+    std::printf("}");
+    if (!o.rover.empty()) {
+      std::printf(", \"by_outage\": {");
+      for (int c = 0; c < 6; ++c)
+        std::printf("%s\"%s\": {\"reacquired\": %zu, \"detected\": %zu, \"repaired_exact\": %zu}", c ? ", " : "",
+                    io::kOutageClasses[c], s.byOutage[c].reacquired, s.byOutage[c].detected,
+                    s.byOutage[c].repairedExact);
+      std::printf("}");
+    }
   }
   std::printf("}\n");
 }
@@ -82,8 +107,12 @@ const bool registered = cli::registerCommand("evaluate", [](CLI::App& app) {
   auto* slips = cmd->add_option("--slips", options->slips, "Slip decisions (slips.csv)")->check(CLI::ExistingFile);
   auto* slipsTruth =
       cmd->add_option("--slips-truth", options->slipsTruth, "Slip truth (slips_truth.csv)")->check(CLI::ExistingFile);
+  auto* rover = cmd->add_option("--rover", options->rover,
+                                "Rover observations (RINEX): score reacquisitions by outage length (by_outage)")
+                   ->check(CLI::ExistingFile);
   slips->needs(slipsTruth);
   slipsTruth->needs(slips);
+  rover->needs(slips);
   cmd->callback([options] { runEvaluate(*options); });
 });
 

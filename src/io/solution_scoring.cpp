@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 
 namespace slipguard::io {
 
@@ -71,23 +72,50 @@ std::vector<SlipDecision> readSlipsCsv(const std::string& path) {
   return decisions;
 }
 
+int slipSizeClass(long cycles) {
+  const long n = std::labs(cycles);
+  if (n <= 1) return 0;
+  if (n == 2) return 1;
+  return n <= 5 ? 2 : 3;
+}
+
+int outageClass(double seconds) {
+  const double upper[5] = {1, 2, 5, 10, 20};
+  // A hair of tolerance: an outage of 2 s measured from epoch times is 2 s, not 2.0000001.
+  for (int c = 0; c < 5; ++c)
+    if (seconds <= upper[c] + 1e-6) return c;
+  return 5;
+}
+
 SlipScore scoreSlips(const std::vector<SlipDecision>& decisions, const std::vector<SlipTruth>& truth,
-                     double timeTolerance) {
+                     double timeTolerance, const OutageLookup& outageOf) {
   auto matches = [&](const SlipDecision& d, const SlipTruth& s) {
     return d.sat == s.sat && d.signal == s.signal && std::abs(d.time - s.time) <= timeTolerance;
   };
   SlipScore score;
   for (const auto& s : truth) {
-    if (s.kind != "injected") continue;
-    ++score.injected;
     bool detected = false, exact = false;
     for (const auto& d : decisions) {
       if (d.status == "rejected" || !matches(d, s)) continue;
       detected = true;
       if (d.status == "repaired" && d.repairedCycles && *d.repairedCycles == s.cycles) exact = true;
     }
+    if (s.kind != "injected") {
+      const std::optional<double> outage = outageOf ? outageOf(s) : std::nullopt;
+      if (!outage) continue;
+      ReacquisitionScore& r = score.byOutage[outageClass(*outage)];
+      ++r.reacquired;
+      r.detected += detected;
+      r.repairedExact += exact;
+      continue;
+    }
+    ++score.injected;
     score.detected += detected;
     score.repairedExact += exact;
+    SlipSizeScore& size = score.bySize[slipSizeClass(s.cycles)];
+    ++size.injected;
+    size.detected += detected;
+    size.repairedExact += exact;
   }
   score.missed = score.injected - score.detected;
   for (const auto& d : decisions) {

@@ -46,6 +46,83 @@ TEST(SolutionScoring, SlipMatching) {
   EXPECT_EQ(s.missed, 1u);
 }
 
+TEST(SolutionScoring, SizeClassesOfSlips) {
+  EXPECT_EQ(io::slipSizeClass(1), 0);
+  EXPECT_EQ(io::slipSizeClass(-1), 0);
+  EXPECT_EQ(io::slipSizeClass(-2), 1);
+  EXPECT_EQ(io::slipSizeClass(3), 2);
+  EXPECT_EQ(io::slipSizeClass(-5), 2);
+  EXPECT_EQ(io::slipSizeClass(6), 3);
+  EXPECT_EQ(io::slipSizeClass(-40), 3);
+}
+
+TEST(SolutionScoring, SlipScoresBySize) {
+  // One slip of each size class and a second 1-cycle one; a reacquisition is not in any class.
+  const std::vector<io::SlipTruth> truth = {{GpsTime(10, 0), "G05", "L1C", 1, 0, "injected"},
+                                            {GpsTime(11, 0), "G07", "L1C", -1, 0, "injected"},
+                                            {GpsTime(12, 0), "G09", "L2W", -2, 0, "injected"},
+                                            {GpsTime(13, 0), "E11", "L5Q", 4, 0, "injected"},
+                                            {GpsTime(14, 0), "C23", "L2I", -9, 0, "injected"},
+                                            {GpsTime(15, 0), "C25", "L2I", 3, 1, "reacquisition"}};
+  std::vector<io::SlipDecision> d(5);
+  d[0] = {GpsTime(10, 0), "G05", "L1C", "gf", "repaired", 9, 3, 1.1, 1L};     // 1: exact
+  d[1] = {GpsTime(12, 0), "G09", "L2W", "gf", "repaired", 9, 3, -3.0, -3L};   // 2: wrong repair
+  d[2] = {GpsTime(13, 0), "E11", "L5Q", "gf", "new_arc", 9, 3, 4.2, {}};      // 3-5: new arc
+  d[3] = {GpsTime(14, 0), "C23", "L2I", "gf", "repaired", 9, 3, -9.0, -9L};   // >5: exact
+  d[4] = {GpsTime(15, 0), "C25", "L2I", "lli", "repaired", 9, 3, 3.0, 3L};    // reacquisition
+  const auto s = io::scoreSlips(d, truth);
+  const std::size_t injected[4] = {2, 1, 1, 1}, detected[4] = {1, 1, 1, 1}, exact[4] = {1, 0, 0, 1};
+  for (int c = 0; c < 4; ++c) {
+    SCOPED_TRACE(io::kSlipSizeClasses[c]);
+    EXPECT_EQ(s.bySize[c].injected, injected[c]);
+    EXPECT_EQ(s.bySize[c].detected, detected[c]);
+    EXPECT_EQ(s.bySize[c].repairedExact, exact[c]);
+  }
+  EXPECT_EQ(s.injected, 5u);
+  EXPECT_EQ(s.repairedExact, 2u);
+}
+
+TEST(SolutionScoring, OutageClassesOfReacquisitions) {
+  EXPECT_EQ(io::outageClass(0.0), 0);
+  EXPECT_EQ(io::outageClass(1.0), 0);
+  EXPECT_EQ(io::outageClass(2.0 + 1e-9), 1);
+  EXPECT_EQ(io::outageClass(2.5), 2);
+  EXPECT_EQ(io::outageClass(8.0), 3);
+  EXPECT_EQ(io::outageClass(20.0), 4);
+  EXPECT_EQ(io::outageClass(30.0), 5);
+}
+
+TEST(SolutionScoring, ReacquisitionsByOutageWhereKnown) {
+  // Three reacquisitions after 2 s (two) and 8 s outages, one with no known outage; one
+  // injected slip, which stays out of the outage classes.
+  const std::vector<io::SlipTruth> truth = {{GpsTime(10, 0), "G05", "L1C", 123456, 1, "reacquisition"},
+                                            {GpsTime(10, 0), "G07", "L1C", -98765, 1, "reacquisition"},
+                                            {GpsTime(20, 0), "G09", "L2W", 4242, 1, "reacquisition"},
+                                            {GpsTime(30, 0), "G11", "L1C", 77, 1, "reacquisition"},
+                                            {GpsTime(40, 0), "G13", "L1C", 3, 0, "injected"}};
+  std::vector<io::SlipDecision> d(3);
+  d[0] = {GpsTime(10, 0), "G05", "L1C", "lli", "repaired", 9, 3, 123456.1, 123456L};  // exact
+  d[1] = {GpsTime(10, 0), "G07", "L1C", "lli", "new_arc", 9, 3, 0, {}};                // detected
+  d[2] = {GpsTime(20, 0), "G09", "L2W", "lli", "repaired", 9, 3, 4243, 4243L};         // wrong integer
+  const io::OutageLookup outage = [](const io::SlipTruth& s) -> std::optional<double> {
+    if (s.sat == "G11") return std::nullopt;
+    return s.time == GpsTime(10, 0) ? 2.0 : 8.0;
+  };
+  const auto s = io::scoreSlips(d, truth, 0.5, outage);
+  const std::size_t reacquired[6] = {0, 2, 0, 1, 0, 0}, detected[6] = {0, 2, 0, 1, 0, 0}, exact[6] = {0, 1, 0, 0, 0, 0};
+  for (int c = 0; c < 6; ++c) {
+    SCOPED_TRACE(io::kOutageClasses[c]);
+    EXPECT_EQ(s.byOutage[c].reacquired, reacquired[c]);
+    EXPECT_EQ(s.byOutage[c].detected, detected[c]);
+    EXPECT_EQ(s.byOutage[c].repairedExact, exact[c]);
+  }
+  EXPECT_EQ(s.injected, 1u);
+  EXPECT_EQ(s.missed, 1u);
+  // Without a lookup no reacquisition is classed.
+  const auto plain = io::scoreSlips(d, truth);
+  for (const auto& c : plain.byOutage) EXPECT_EQ(c.reacquired, 0u);
+}
+
 TEST(SolutionScoring, ReadsSlipsCsvAndRejectsBadStatus) {
   const std::string dir = test::scratchDir();
   test::writeFile(dir + "/slips.csv",

@@ -49,16 +49,43 @@ struct SlipDecision {
 /// Reads slips.csv (`gpst,sat,signal,detector,statistic,threshold,float_jump_cycles,repaired_cycles,status`).
 std::vector<SlipDecision> readSlipsCsv(const std::string& path);
 
+/// Injected slips of one size class (|cycles| 1, 2, 3-5, > 5): small slips are the hard ones.
+struct SlipSizeScore {
+  std::size_t injected = 0, detected = 0, repairedExact = 0;
+};
+
+/// The size classes in the order of SlipScore::bySize, named as in evaluate's JSON.
+inline constexpr const char* kSlipSizeClasses[4] = {"1", "2", "3-5", ">5"};
+/// Index of |cycles| in kSlipSizeClasses.
+int slipSizeClass(long cycles);
+
+/// Reacquisitions (truth kind "reacquisition") after outages of one length class.
+struct ReacquisitionScore {
+  std::size_t reacquired = 0, detected = 0, repairedExact = 0;
+};
+
+/// Outage length classes (seconds without the carrier), in the order of SlipScore::byOutage.
+inline constexpr const char* kOutageClasses[6] = {"<=1", "<=2", "<=5", "<=10", "<=20", ">20"};
+/// Index of an outage of `seconds` in kOutageClasses.
+int outageClass(double seconds);
+
+/// The outage before a reacquisition, in seconds, where known.
+using OutageLookup = std::function<std::optional<double>(const SlipTruth&)>;
+
 struct SlipScore {
   std::size_t injected = 0;       // truth slips of kind "injected"
   std::size_t detected = 0;       // injected slips with a kept decision (status != rejected)
   std::size_t repairedExact = 0;  // ... repaired with exactly the true number of cycles
   std::size_t falseAlarms = 0;    // kept decisions matching no truth slip (injected or reacquisition)
   std::size_t missed = 0;         // injected - detected
+  SlipSizeScore bySize[4];        // injected slips by kSlipSizeClasses
+  ReacquisitionScore byOutage[6]; // reacquisitions with a known outage, by kOutageClasses
 };
 
 /// Matches decisions to truth by satellite, signal and time (within `timeTolerance` seconds).
+/// Reacquisitions are sorted by outage length where `outageOf` gives it (slips_truth.csv does
+/// not carry it: evaluate derives it from the rover's observation file).
 SlipScore scoreSlips(const std::vector<SlipDecision>& decisions, const std::vector<SlipTruth>& truth,
-                     double timeTolerance = 0.5);
+                     double timeTolerance = 0.5, const OutageLookup& outageOf = {});
 
 }  // namespace slipguard::io
