@@ -1,6 +1,19 @@
 # slipguard simulate scenario: a 5-minute drive on the nominal constellation.
 # Every key is shown here with a comment; keys left out take the default in brackets.
 # Run: slipguard simulate data/sim_drive.yaml -o out/sim
+# Writes into the -o folder: imu.csv (raw counts), cluster.yaml, calib_imuN.yaml, truth.csv
+# (antenna position/velocity, board attitude), imu_bias_truth.csv, scenario.yaml (this text), and
+# with GNSS on: rover.obs, base.obs, brdc.nav (RINEX 3.04) and slips_truth.csv.
+# imu_bias_truth.csv, "gpst,imu,bgx,bgy,bgz,bax,bay,baz": each IMU's true bias that is left in its
+# output after its calib_imuN.yaml is applied (what a user who calibrates with those files still
+# has): run-to-run change since the calibration + in-run instability/random walk + fault bias
+# steps; board frame, rad/s and m/s^2; one row per IMU each whole second (the value in that IMU's
+# sample of the period starting then); none for an IMU while it is stuck. A snapshot: the fast
+# instability components move it ~6 deg/h, ~0.08 mg per axis from one second to the next
+# (MPU6050), so compare averages. Scale factor and misalignment are not in it (the calibration
+# leaves them, as a bias-only one does): at rest (S + M) g adds about 0.2 % of g (~2 mg, 1 sigma)
+# to the vertical accel, which a static bias estimate takes for bias; the file's # header gives
+# each IMU's R_bs (I + S + M) R_bs^T so a comparison can take it out.
 seed: 11                                  # random seed: same seed, same output [1]
 start_time: "2024-06-24 08:25:00"         # GPST calendar time (or start_gpst: 1403252700)
 duration_s: 300                           # length of the run, s
@@ -55,6 +68,13 @@ board:
   # imus:                                 # alternative to layout:
   #   - {id: 0, model: MPU6050, position_m: [0.005, 0.005, 0.0],
   #      R_board_sensor: identity, timing_offset_s: 0.0004}
+  # IMU faults [none], each from start_s (s since the start, in [0, duration_s)) on:
+  #   stuck      the IMU repeats its last raw sample before start_s for the rest of the run
+  #   bias_step  its gyro and/or accel bias jumps by gyro_dph (deg/h) and accel_mg (mg, 1 mg =
+  #              9.80665e-3 m/s^2), board frame; steps on one IMU add up; in imu_bias_truth.csv
+  # faults:                               # (data/sim_imu_fault.yaml uses them)
+  #   - {imu: 2, start_s: 150, type: bias_step, gyro_dph: [0, 0, 500], accel_mg: [0, 0, 0]}
+  #   - {imu: 1, start_s: 150, type: stuck}
 
 gnss:
   enabled: true                           # false: IMU and truth only [true]

@@ -18,7 +18,8 @@ struct SimulateOptions {
 void setupSimulate(CLI::App& app) {
   auto options = std::make_shared<SimulateOptions>();
   CLI::App* cmd = app.add_subcommand(
-      "simulate", "Simulate an IMU cluster and rover/base GNSS for a scenario, with truth and injected slips");
+      "simulate",
+      "Simulate an IMU cluster and rover/base GNSS for a scenario, with truth (trajectory, IMU biases), slips and IMU faults");
   cmd->add_option("scenario", options->scenario, "Scenario YAML (see data/sim_drive.yaml for every key)")
       ->required()
       ->check(CLI::ExistingFile);
@@ -32,7 +33,11 @@ void setupSimulate(CLI::App& app) {
     std::cout << "\n  imu samples: " << s.imuSamples << " (" << scenario.board.imus.size() << " IMUs at "
               << scenario.board.rate_hz << " Hz";
     if (s.imuSaturated) std::cout << ", " << s.imuSaturated << " saturated";
-    std::cout << ")\n  truth rows: " << s.truthRows << "\n";
+    std::cout << ")\n";
+    for (const slipguard::sim::ImuFaultSpec& f : scenario.board.faults)
+      std::cout << "  fault: IMU " << f.imu << (f.type == slipguard::sim::ImuFaultSpec::Type::Stuck ? " stuck" : " bias step")
+                << " from " << f.start_s << " s\n";
+    std::cout << "  truth rows: " << s.truthRows << "\n";
     if (scenario.simulate_gnss) {
       std::cout << "  gnss epochs: " << s.gnssEpochs << " (" << scenario.gnss.rate_hz << " Hz), satellites: " << s.satellites
                 << "\n  slips injected: " << s.slipsInjected << ", reacquisitions: " << s.reacquisitions << "\n";

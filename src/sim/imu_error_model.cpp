@@ -34,12 +34,11 @@ ImuErrorModel::ImuErrorModel(const ImuModelSpec& spec, bool enabled, double samp
     : spec_(spec), enabled_(enabled), dt_(sampleInterval), rng_(seed) {
   if (!enabled_) return;
   std::normal_distribution<double> n01(0.0, 1.0);
-  Eigen::Vector3d gyroR2r, accelR2r;
   for (int a = 0; a < 3; ++a) {
     gyroBias_[a] = spec.gyro.turn_on_bias_mean[a] + spec.gyro.turn_on_bias_sigma * n01(rng_);
     accelBias_[a] = spec.accel.turn_on_bias_mean[a] + spec.accel.turn_on_bias_sigma * n01(rng_);
-    gyroR2r[a] = spec.gyro.run_to_run_sigma * n01(rng_);
-    accelR2r[a] = spec.accel.run_to_run_sigma * n01(rng_);
+    gyroRunToRun_[a] = spec.gyro.run_to_run_sigma * n01(rng_);
+    accelRunToRun_[a] = spec.accel.run_to_run_sigma * n01(rng_);
   }
   gyroSM_ = drawScaleMisalignment(spec.gyro, rng_);
   accelSM_ = drawScaleMisalignment(spec.accel, rng_);
@@ -47,22 +46,41 @@ ImuErrorModel::ImuErrorModel(const ImuModelSpec& spec, bool enabled, double samp
     gyroBi_[a] = BiasInstabilityProcess(spec.gyro.bias_instability[a], spec.gyro.white[a], dt_, rng_);
     accelBi_[a] = BiasInstabilityProcess(spec.accel.bias_instability[a], spec.accel.white[a], dt_, rng_);
   }
-  calibration_.gyroBias = gyroBias_ - gyroR2r;
-  calibration_.accelBias = accelBias_ - accelR2r;
+  calibration_.gyroBias = gyroBias_ - gyroRunToRun_;
+  calibration_.accelBias = accelBias_ - accelRunToRun_;
+}
+
+void ImuErrorModel::addBiasStep(const Eigen::Vector3d& gyro, const Eigen::Vector3d& accel) {
+  gyroStep_ += gyro;
+  accelStep_ += accel;
+}
+
+Eigen::Vector3d ImuErrorModel::residualGyroBias() const {
+  Eigen::Vector3d b = gyroStep_;
+  if (enabled_)
+    for (int a = 0; a < 3; ++a) b[a] += gyroRunToRun_[a] + gyroBi_[a].value();
+  return b;
+}
+
+Eigen::Vector3d ImuErrorModel::residualAccelBias() const {
+  Eigen::Vector3d b = accelStep_;
+  if (enabled_)
+    for (int a = 0; a < 3; ++a) b[a] += accelRunToRun_[a] + accelBi_[a].value();
+  return b;
 }
 
 ImuSample ImuErrorModel::measure(const Eigen::Vector3d& trueGyro, const Eigen::Vector3d& trueAccel) {
   ImuSample s;
   if (!enabled_) {
-    s.gyro = trueGyro;
-    s.accel = trueAccel;
+    s.gyro = trueGyro + gyroStep_;
+    s.accel = trueAccel + accelStep_;
     return s;
   }
   std::normal_distribution<double> n01(0.0, 1.0);
   // White noise of density N sampled at dt has standard deviation N / sqrt(dt).
   const double rootDt = std::sqrt(dt_);
-  s.gyro = gyroSM_ * trueGyro + gyroBias_;
-  s.accel = accelSM_ * trueAccel + accelBias_;
+  s.gyro = gyroSM_ * trueGyro + gyroBias_ + gyroStep_;
+  s.accel = accelSM_ * trueAccel + accelBias_ + accelStep_;
   for (int a = 0; a < 3; ++a) {
     s.gyro[a] += gyroBi_[a].step(rng_) + spec_.gyro.white[a] / rootDt * n01(rng_);
     s.accel[a] += accelBi_[a].step(rng_) + spec_.accel.white[a] / rootDt * n01(rng_);

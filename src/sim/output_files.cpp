@@ -34,6 +34,40 @@ void ImuCsvWriter::write(const ImuRow& row) {
   ++rows_;
 }
 
+namespace {
+
+std::string matrixText(const Eigen::Matrix3d& m) {
+  char buf[256];
+  std::snprintf(buf, sizeof buf, "[[%.9f, %.9f, %.9f], [%.9f, %.9f, %.9f], [%.9f, %.9f, %.9f]]", m(0, 0), m(0, 1), m(0, 2),
+                m(1, 0), m(1, 1), m(1, 2), m(2, 0), m(2, 1), m(2, 2));
+  return buf;
+}
+
+}  // namespace
+
+BiasTruthWriter::BiasTruthWriter(std::ostream& out, const BoardSpec& board, const std::vector<ImuErrorModel>& models)
+    : out_(out) {
+  out_ << "# true bias left in each IMU's output after its calib_imuN.yaml is applied (slipguard simulate):\n"
+          "# run-to-run change since the calibration + in-run bias instability + injected bias steps,\n"
+          "# board frame, rad/s and m/s^2, once per second; no rows for an IMU while it is stuck.\n"
+          "# Not in it: scale factor and misalignment (uncalibrated). The calibrated board-frame output is\n"
+          "#   R_bs (I + S + M) R_bs^T * true + bias + noise, with R_bs (I + S + M) R_bs^T per IMU:\n";
+  for (std::size_t i = 0; i < board.imus.size(); ++i) {
+    const Eigen::Matrix3d& R = board.imus[i].R_board_sensor;
+    out_ << "# imu " << board.imus[i].id << " gyro  " << matrixText(R * models[i].gyroScaleMisalignment() * R.transpose())
+         << "\n# imu " << board.imus[i].id << " accel " << matrixText(R * models[i].accelScaleMisalignment() * R.transpose())
+         << "\n";
+  }
+  out_ << "gpst,imu,bgx,bgy,bgz,bax,bay,baz\n";
+}
+
+void BiasTruthWriter::write(const BiasTruthRow& r) {
+  char buf[320];
+  const int n = std::snprintf(buf, sizeof buf, "%s,%d,%.9e,%.9e,%.9e,%.9e,%.9e,%.9e\n", r.time.toString(6).c_str(), r.imu,
+                              r.gyro.x(), r.gyro.y(), r.gyro.z(), r.accel.x(), r.accel.y(), r.accel.z());
+  out_.write(buf, n);
+}
+
 imu::ClusterDescription clusterDescriptionOf(const BoardSpec& board, bool withCalibration) {
   imu::ClusterDescription c;
   c.rateHz = board.rate_hz;

@@ -120,8 +120,56 @@ TrajectorySegment parseSegment(const YAML::Node& n, double& currentSpeed, double
   return s;
 }
 
-void parseBoard(const YAML::Node& n, BoardSpec& board, const std::string& file) {
-  checkKeys(n, {"rate_hz", "error_model", "max_timing_offset_s", "lever_arm_antenna_m", "imus", "layout"}, "board", file);
+std::string shortNumber(double s) {
+  std::ostringstream o;
+  o << s;
+  return o.str();
+}
+
+// board.faults: after the IMUs (ids are checked against them) and the duration (start times).
+// Units as a datasheet gives them: deg/h for the gyro, mg (1 mg = 9.80665e-3 m/s^2) for the accel.
+void parseFaults(const YAML::Node& n, BoardSpec& board, double duration_s, const std::string& file) {
+  if (!n.IsSequence()) throw Error("board.faults: expected a list", file, lineOf(n));
+  std::set<int> ids, stuck;
+  for (const SimulatedImu& imu : board.imus) ids.insert(imu.id);
+  for (const auto& f : n) {
+    checkKeys(f, {"imu", "start_s", "type", "gyro_dph", "accel_mg"}, "board.faults entry", file);
+    ImuFaultSpec fault;
+    const double id = io::yamlDouble(f, "imu", file);
+    if (id != std::floor(id) || !ids.count(static_cast<int>(id))) {
+      std::string known;
+      for (int i : ids) known += (known.empty() ? "" : ", ") + std::to_string(i);
+      throw Error("board.faults: no IMU with id " + f["imu"].as<std::string>() + " on the board (ids: " + known + ")", file,
+                  lineOf(f["imu"]));
+    }
+    fault.imu = static_cast<int>(id);
+    fault.start_s = io::yamlDouble(f, "start_s", file);
+    if (!(fault.start_s >= 0.0 && fault.start_s < duration_s))
+      throw Error("board.faults: start_s must be in [0, duration_s) = [0, " + shortNumber(duration_s) + "), got " +
+                      f["start_s"].as<std::string>(),
+                  file, lineOf(f["start_s"]));
+    const std::string type = io::yamlString(f, "type", file);
+    if (type == "stuck") {
+      fault.type = ImuFaultSpec::Type::Stuck;
+      if (f["gyro_dph"] || f["accel_mg"]) throw Error("board.faults: a 'stuck' fault takes no gyro_dph or accel_mg", file, lineOf(f));
+      if (!stuck.insert(fault.imu).second)
+        throw Error("board.faults: IMU " + std::to_string(fault.imu) + " is already stuck", file, lineOf(f));
+    } else if (type == "bias_step") {
+      fault.type = ImuFaultSpec::Type::BiasStep;
+      if (f["gyro_dph"]) fault.gyro_step_rps = io::yamlVector3(f, "gyro_dph", file) * (kDegToRad / 3600.0);
+      if (f["accel_mg"]) fault.accel_step_mps2 = io::yamlVector3(f, "accel_mg", file) * (1e-3 * constants::kStandardGravity);
+      if (fault.gyro_step_rps.isZero() && fault.accel_step_mps2.isZero())
+        throw Error("board.faults: a 'bias_step' needs a non-zero gyro_dph or accel_mg", file, lineOf(f));
+    } else {
+      throw Error("board.faults: unknown fault type '" + type + "' (expected stuck or bias_step)", file, lineOf(f["type"]));
+    }
+    board.faults.push_back(fault);
+  }
+}
+
+void parseBoard(const YAML::Node& n, BoardSpec& board, double duration_s, const std::string& file) {
+  checkKeys(n, {"rate_hz", "error_model", "max_timing_offset_s", "lever_arm_antenna_m", "imus", "layout", "faults"}, "board",
+            file);
   board.rate_hz = optDouble(n, "rate_hz", board.rate_hz, file);
   if (!(board.rate_hz > 0.0 && board.rate_hz <= 10000.0)) throw Error("board.rate_hz must be in (0, 10000]", file, lineOf(n));
   const double ticks = 1e6 / board.rate_hz;
@@ -182,6 +230,7 @@ void parseBoard(const YAML::Node& n, BoardSpec& board, const std::string& file) 
       board.imus.push_back(imu);
     }
   }
+  if (n["faults"]) parseFaults(n["faults"], board, duration_s, file);
 }
 
 void parseGnss(const YAML::Node& n, GnssSpec& g, bool& enabled, const std::string& file) {
@@ -361,7 +410,7 @@ Scenario parseScenario(const std::string& text, const std::string& file) {
         (sc.vibration.attitude_amplitude_rad.norm() > 0.0 || sc.vibration.vertical_amplitude_m > 0.0))
       throw Error("vibration: amplitudes need frequencies_hz", file, lineOf(v));
   }
-  parseBoard(root["board"] ? root["board"] : YAML::Node(YAML::NodeType::Map), sc.board, file);
+  parseBoard(root["board"] ? root["board"] : YAML::Node(YAML::NodeType::Map), sc.board, sc.duration_s, file);
   if (root["gnss"]) parseGnss(root["gnss"], sc.gnss, sc.simulate_gnss, file);
   for (char sys : sc.gnss.systems) {
     if (sc.gnss.bands.count(sys)) continue;

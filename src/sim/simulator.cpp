@@ -71,6 +71,8 @@ SimulationSummary simulateInto(const Scenario& scenario, const std::filesystem::
     const bool counts = !imus.models().empty() && imus.models().front().quantised();
     io::AtomicFile file((dir / "imu.csv").string());
     ImuCsvWriter writer(file.stream(), counts);
+    io::AtomicFile biasFile((dir / "imu_bias_truth.csv").string());
+    BiasTruthWriter biasWriter(biasFile.stream(), scenario.board, imus.models());
     const auto periodUs = static_cast<std::int64_t>(std::llround(1e6 / scenario.board.rate_hz));
     const auto endUs = static_cast<std::int64_t>(std::llround(scenario.duration_s * 1e6));
     const std::size_t totalRows = static_cast<std::size_t>(endUs / periodUs + 1) * scenario.board.imus.size();
@@ -78,9 +80,11 @@ SimulationSummary simulateInto(const Scenario& scenario, const std::filesystem::
     imus.run([&](const ImuRow& row) {
       writer.write(row);
       if (progress && (++rows % 4096 == 0 || rows == totalRows)) progress("imu", rows, totalRows);
-    });
+    }, [&](const BiasTruthRow& row) { biasWriter.write(row); });
     file.commit();
     summary.files.push_back("imu.csv");
+    biasFile.commit();
+    summary.files.push_back("imu_bias_truth.csv");
     summary.imuSamples = writer.rows();
     summary.imuSaturated = imus.saturatedSamples();
     writeClusterYaml((dir / "cluster.yaml").string(), scenario.board, scenario.board.error_model);

@@ -26,7 +26,7 @@ TEST(SimulateCommand, WritesOutputsAndSummary) {
   std::string out;
   ASSERT_EQ(slipguard::test::runCommand(slipguard::test::slipguardBinary() + " simulate " + dir + "/s.yaml -o " + dir + "/out", &out), 0)
       << out;
-  for (const char* f : {"imu.csv", "cluster.yaml", "calib_imu0.yaml", "calib_imu1.yaml", "truth.csv", "brdc.nav", "rover.obs",
+  for (const char* f : {"imu.csv", "imu_bias_truth.csv", "cluster.yaml", "calib_imu0.yaml", "calib_imu1.yaml", "truth.csv", "brdc.nav", "rover.obs",
                         "base.obs", "slips_truth.csv", "scenario.yaml"})
     EXPECT_TRUE(fs::exists(dir + "/out/" + f)) << f;
   EXPECT_FALSE(fs::exists(dir + "/out/.simulate_partial"));

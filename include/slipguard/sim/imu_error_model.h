@@ -6,6 +6,9 @@
 // reports (calib_imuN.yaml, "corrected = M_cal * (raw - bias)") holds the turn-on bias as a
 // calibration would have measured it on an earlier run: true bias minus the run-to-run change.
 // Scale and misalignment stay uncalibrated (M_cal = identity), as after a bias-only calibration.
+// What remains in the output once calib_imuN.yaml is applied is then
+//   corrected = (I + S + M) * true + residual + white,  residual = run-to-run + b_instability(t) + step
+// (step: an injected bias-step fault, addBiasStep); residualGyroBias/AccelBias give it.
 //
 // The error model is the simulator's own and uses nothing of imu/ (the estimator's side) on
 // purpose: tests compare the estimator against it, and a shared bug would cancel out. Only the
@@ -39,6 +42,14 @@ class ImuErrorModel {
   /// Applies the errors to one true reading; call once per sample, in time order.
   ImuSample measure(const Eigen::Vector3d& trueGyro, const Eigen::Vector3d& trueAccel);
 
+  /// Adds a bias step (sensor frame, SI) to every sample from the next one on (a fault).
+  void addBiasStep(const Eigen::Vector3d& gyro, const Eigen::Vector3d& accel);
+
+  /// The bias left after the calibration file is applied, in the last sample measured (sensor
+  /// frame, SI): run-to-run change + in-run instability + bias steps (steps only when ideal).
+  Eigen::Vector3d residualGyroBias() const;
+  Eigen::Vector3d residualAccelBias() const;
+
   /// What a calibration file for this unit would say (see above).
   const imu::ImuCalibration& calibration() const { return calibration_; }
   bool quantised() const { return enabled_ && spec_.gyro_lsb_per_dps > 0.0 && spec_.accel_lsb_per_g > 0.0; }
@@ -56,6 +67,8 @@ class ImuErrorModel {
   double dt_;
   std::mt19937_64 rng_;
   Eigen::Vector3d gyroBias_ = Eigen::Vector3d::Zero(), accelBias_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d gyroRunToRun_ = Eigen::Vector3d::Zero(), accelRunToRun_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d gyroStep_ = Eigen::Vector3d::Zero(), accelStep_ = Eigen::Vector3d::Zero();
   Eigen::Matrix3d gyroSM_ = Eigen::Matrix3d::Identity(), accelSM_ = Eigen::Matrix3d::Identity();
   BiasInstabilityProcess gyroBi_[3], accelBi_[3];
   imu::ImuCalibration calibration_;

@@ -1,7 +1,7 @@
 #pragma once
 // Writers for the simulator's outputs in the formats of DESIGN.md (the same layout as the
 // independent simulator's ../shared/data/sim_drive_a): imu.csv, cluster.yaml, calib_imuN.yaml,
-// truth.csv, slips_truth.csv. All go through io::AtomicFile (tmp file, renamed on success).
+// truth.csv, slips_truth.csv; and imu_bias_truth.csv, which only this simulator writes. All go through io::AtomicFile (tmp file, renamed on success).
 #include "slipguard/core/time.h"
 #include "slipguard/imu/cluster_description.h"
 #include "slipguard/sim/imu_cluster_simulator.h"
@@ -28,6 +28,18 @@ class ImuCsvWriter {
   std::ostream& out_;
   bool counts_;
   std::size_t rows_ = 0;
+};
+
+/// Streams imu_bias_truth.csv: `gpst,imu,bgx,bgy,bgz,bax,bay,baz`, the bias left in each IMU's
+/// calibrated board-frame output (BiasTruthRow), SI. The `#` header says what is in it and gives
+/// each IMU's scale/misalignment (I + S + M) in the board frame, which is not in it.
+class BiasTruthWriter {
+ public:
+  BiasTruthWriter(std::ostream& out, const BoardSpec& board, const std::vector<ImuErrorModel>& models);
+  void write(const BiasTruthRow& row);
+
+ private:
+  std::ostream& out_;
 };
 
 /// The board as the cluster description of imu/ (the one cluster.yaml format); calibration

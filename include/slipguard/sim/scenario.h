@@ -23,8 +23,22 @@ struct SimulatedImu {
   std::optional<double> timing_offset_s;  // drawn in [0, max_timing_offset_s) when absent
 };
 
+/// An IMU fault from `start_s` on (the IMU's samples at or after that time since the start):
+///   Stuck     the output repeats its last raw sample before start_s (counts or SI) for good;
+///   BiasStep  the gyro and accel biases jump by the given amounts (board frame, SI), added
+///             before quantisation and clipping, as a bias of the sensor would be.
+struct ImuFaultSpec {
+  enum class Type { Stuck, BiasStep };
+  int imu = 0;  // board id
+  double start_s = 0.0;
+  Type type = Type::BiasStep;
+  Eigen::Vector3d gyro_step_rps = Eigen::Vector3d::Zero();    // board frame
+  Eigen::Vector3d accel_step_mps2 = Eigen::Vector3d::Zero();  // board frame
+};
+
 struct BoardSpec {
   std::vector<SimulatedImu> imus;
+  std::vector<ImuFaultSpec> faults;
   double rate_hz = 100.0;
   double max_timing_offset_s = 0.002;
   Eigen::Vector3d lever_arm_antenna_m = Eigen::Vector3d(0.0, 0.0, 0.10);

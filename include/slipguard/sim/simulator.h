@@ -1,8 +1,8 @@
 #pragma once
 // `slipguard simulate`: runs a scenario and writes its outputs into a folder —
-// imu.csv, cluster.yaml, calib_imuN.yaml (error model on), truth.csv, scenario.yaml (the text it
-// ran), and with GNSS on: rover.obs, base.obs, nav.rnx (the navigation file used) and
-// slips_truth.csv.
+// imu.csv, imu_bias_truth.csv (each IMU's bias left after calibration, with any fault step),
+// cluster.yaml, calib_imuN.yaml (error model on), truth.csv, scenario.yaml (the text it ran), and
+// with GNSS on: rover.obs, base.obs, brdc.nav (the navigation file used) and slips_truth.csv.
 #include "slipguard/io/progress.h"
 #include "slipguard/sim/scenario.h"
 #include "slipguard/sim/trajectory.h"
