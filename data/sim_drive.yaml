@@ -1,4 +1,10 @@
-# slipguard simulate scenario: a 5-minute drive on the nominal constellation.
+# slipguard simulate scenario: a 5-minute drive on the nominal constellation, through what makes
+# RTK hard in a city: trees and a downtown street canyon that hide the low satellites, overpasses
+# and an 8 s tunnel that cut them all (every satellite comes back with new ambiguities), urban
+# multipath and slips without a loss-of-lock flag. RTKLIB with data/rtklib_rtk.conf (tools/demo.sh)
+# fixes 78 % of its epochs forward, 79 % combined, 3-4 % of those wrongly; that file's navsys = 13
+# is GPS + GLONASS + Galileo, so BeiDou is left out (with it: 96 / 98 %). It starts with 30 s
+# standing still, for the IMU's alignment and its noise model.
 # Every key is shown here with a comment; keys left out take the default in brackets.
 # Run: slipguard simulate data/sim_drive.yaml -o out/sim
 # Writes into the -o folder: imu.csv (raw counts), cluster.yaml, calib_imuN.yaml, truth.csv
@@ -87,7 +93,8 @@ gnss:
   code_sigma_m: 0.15                      # zenith code noise, scaled by 1/sin(el) [0.15]
   phase_sigma_m: 0.001                    # zenith carrier noise (m) [0.001]
   doppler_sigma_hz: 0.03                  # [0.03]
-  multipath: {code_m: 0.25, phase_m: 0.0015, tau_s: 20}  # Gauss-Markov, scale exp(-el/20deg) [these]
+  multipath: {code_m: 0.5, phase_m: 0.003, tau_s: 20}   # Gauss-Markov, scale exp(-el/20deg), urban here
+                                          # [code_m 0.25, phase_m 0.0015, tau_s 20]
   iono_residual_per_km: 3.0e-4            # rover-only extra ionosphere, fraction of the delay per km of baseline
   tropo_residual_m: 0.0                   # rover-only zenith troposphere error, mapped 1/sin(el) [0]
   receiver_clock_drift: 1.0e-8            # receivers' clock drift bound, s/s [1e-8]
@@ -95,17 +102,22 @@ gnss:
 # Outages at the rover: all satellites, or those below an elevation in an azimuth sector
 # (from -> to clockwise, degrees). A satellite that returns has new ambiguities and LLI set.
 outages:
+  - {start_s: 60, duration_s: 30, below_elevation_deg: 35, azimuth_deg: [90, 270], label: trees south}
+  - {start_s: 123, duration_s: 2, label: overpass}
+  # Downtown: tall buildings east and west hide everything below 40 deg there, up to the tunnel.
+  - {start_s: 125, duration_s: 75, below_elevation_deg: 40, azimuth_deg: [20, 160], label: downtown east}
+  - {start_s: 125, duration_s: 75, below_elevation_deg: 40, azimuth_deg: [200, 340], label: downtown west}
   - {start_s: 200, duration_s: 8, label: tunnel}
-  - {start_s: 120, duration_s: 40, below_elevation_deg: 45, azimuth_deg: [180, 300], label: urban}
+  - {start_s: 243, duration_s: 2, label: overpass}
 
 # Cycle slips injected in the rover's carrier phase.
 slips:
   listed:                                 # at the first epoch at or after time_s
     - {time_s: 95, sat: G04, signal: L1C, cycles: 3, lli: false}
-  random:
-    count: 10                             # [0]
+  random:                                 # about half of these come without LLI
+    count: 12                             # [0]
     start_s: 40                           # window [0, duration]
     end_s: 290
     max_cycles: 10                        # |cycles| uniform in 1..max_cycles [10]
-    lli_probability: 0.3                  # [0.3]
+    lli_probability: 0.5                  # [0.3]
     both_bands_probability: 0.3           # the same jump on all carriers of the satellite [0.3]
