@@ -100,7 +100,8 @@ TEST(Scenario, BadInputNamesFileLineAndKey) {
 }
 
 TEST(Scenario, ShippedScenariosLoad) {
-  for (const char* name : {"/data/sim_drive.yaml", "/data/sim_static.yaml"}) {
+  for (const char* name :
+       {"/data/sim_drive.yaml", "/data/sim_static.yaml", "/data/sim_imu_fault.yaml", "/data/sim_imu_stuck.yaml"}) {
     const Scenario s = loadScenario(slipguard::test::sourceDir() + name);
     EXPECT_GT(s.duration_s, 0.0) << name;
     EXPECT_EQ(s.board.imus.size(), 4u) << name;
