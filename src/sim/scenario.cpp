@@ -120,6 +120,7 @@ TrajectorySegment parseSegment(const YAML::Node& n, double& currentSpeed, double
   return s;
 }
 
+// 300, not 300.000000, in messages.
 std::string shortNumber(double s) {
   std::ostringstream o;
   o << s;

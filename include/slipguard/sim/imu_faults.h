@@ -16,7 +16,6 @@ namespace slipguard::sim {
 
 class ImuFaultInjector {
  public:
-  ImuFaultInjector() = default;
   /// The faults of `imu` among `faults`; R_board_sensor turns their board-frame steps into sensor axes.
   ImuFaultInjector(const std::vector<ImuFaultSpec>& faults, int imu, const Eigen::Matrix3d& R_board_sensor);
 
