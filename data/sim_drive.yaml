@@ -1,6 +1,25 @@
-# slipguard simulate scenario: a 5-minute drive on the nominal constellation.
+# slipguard simulate scenario: a 5-minute drive on the nominal constellation, through what makes
+# RTK hard in a city: trees and a downtown street canyon that hide the low satellites, overpasses
+# and an 8 s tunnel that cut them all (every satellite comes back with new ambiguities), urban
+# multipath and slips without a loss-of-lock flag. RTKLIB with data/rtklib_rtk.conf (tools/demo.sh)
+# fixes 78 % of its epochs forward, 79 % combined, 3-4 % of those wrongly; that file's navsys = 13
+# is GPS + GLONASS + Galileo, so BeiDou is left out (with it: 96 / 98 %). It starts with 30 s
+# standing still, for the IMU's alignment and its noise model.
 # Every key is shown here with a comment; keys left out take the default in brackets.
 # Run: slipguard simulate data/sim_drive.yaml -o out/sim
+# Writes into the -o folder: imu.csv (raw counts), cluster.yaml, calib_imuN.yaml, truth.csv
+# (antenna position/velocity, board attitude), imu_bias_truth.csv, scenario.yaml (this text), and
+# with GNSS on: rover.obs, base.obs, brdc.nav (RINEX 3.04) and slips_truth.csv.
+# imu_bias_truth.csv, "gpst,imu,bgx,bgy,bgz,bax,bay,baz": each IMU's true bias that is left in its
+# output after its calib_imuN.yaml is applied (what a user who calibrates with those files still
+# has): run-to-run change since the calibration + in-run instability/random walk + fault bias
+# steps; board frame, rad/s and m/s^2; one row per IMU each whole second (the value in that IMU's
+# sample of the period starting then); none for an IMU while it is stuck. A snapshot: the fast
+# instability components move it ~6 deg/h, ~0.08 mg per axis from one second to the next
+# (MPU6050), so compare averages. Scale factor and misalignment are not in it (the calibration
+# leaves them, as a bias-only one does): at rest (S + M) g adds about 0.2 % of g (~2 mg, 1 sigma)
+# to the vertical accel, which a static bias estimate takes for bias; the file's # header gives
+# each IMU's R_bs (I + S + M) R_bs^T so a comparison can take it out.
 seed: 11                                  # random seed: same seed, same output [1]
 start_time: "2024-06-24 08:25:00"         # GPST calendar time (or start_gpst: 1403252700)
 duration_s: 300                           # length of the run, s
@@ -55,6 +74,13 @@ board:
   # imus:                                 # alternative to layout:
   #   - {id: 0, model: MPU6050, position_m: [0.005, 0.005, 0.0],
   #      R_board_sensor: identity, timing_offset_s: 0.0004}
+  # IMU faults [none], each from start_s (s since the start, in [0, duration_s)) on:
+  #   stuck      the IMU repeats its last raw sample before start_s for the rest of the run
+  #   bias_step  its gyro and/or accel bias jumps by gyro_dph (deg/h) and accel_mg (mg, 1 mg =
+  #              9.80665e-3 m/s^2), board frame; steps on one IMU add up; in imu_bias_truth.csv
+  # faults:                               # (data/sim_imu_fault.yaml uses them)
+  #   - {imu: 2, start_s: 150, type: bias_step, gyro_dph: [0, 0, 500], accel_mg: [0, 0, 0]}
+  #   - {imu: 1, start_s: 150, type: stuck}
 
 gnss:
   enabled: true                           # false: IMU and truth only [true]
@@ -67,7 +93,8 @@ gnss:
   code_sigma_m: 0.15                      # zenith code noise, scaled by 1/sin(el) [0.15]
   phase_sigma_m: 0.001                    # zenith carrier noise (m) [0.001]
   doppler_sigma_hz: 0.03                  # [0.03]
-  multipath: {code_m: 0.25, phase_m: 0.0015, tau_s: 20}  # Gauss-Markov, scale exp(-el/20deg) [these]
+  multipath: {code_m: 0.5, phase_m: 0.003, tau_s: 20}   # Gauss-Markov, scale exp(-el/20deg), urban here
+                                          # [code_m 0.25, phase_m 0.0015, tau_s 20]
   iono_residual_per_km: 3.0e-4            # rover-only extra ionosphere, fraction of the delay per km of baseline
   tropo_residual_m: 0.0                   # rover-only zenith troposphere error, mapped 1/sin(el) [0]
   receiver_clock_drift: 1.0e-8            # receivers' clock drift bound, s/s [1e-8]
@@ -75,17 +102,22 @@ gnss:
 # Outages at the rover: all satellites, or those below an elevation in an azimuth sector
 # (from -> to clockwise, degrees). A satellite that returns has new ambiguities and LLI set.
 outages:
+  - {start_s: 60, duration_s: 30, below_elevation_deg: 35, azimuth_deg: [90, 270], label: trees south}
+  - {start_s: 123, duration_s: 2, label: overpass}
+  # Downtown: tall buildings east and west hide everything below 40 deg there, up to the tunnel.
+  - {start_s: 125, duration_s: 75, below_elevation_deg: 40, azimuth_deg: [20, 160], label: downtown east}
+  - {start_s: 125, duration_s: 75, below_elevation_deg: 40, azimuth_deg: [200, 340], label: downtown west}
   - {start_s: 200, duration_s: 8, label: tunnel}
-  - {start_s: 120, duration_s: 40, below_elevation_deg: 45, azimuth_deg: [180, 300], label: urban}
+  - {start_s: 243, duration_s: 2, label: overpass}
 
 # Cycle slips injected in the rover's carrier phase.
 slips:
   listed:                                 # at the first epoch at or after time_s
     - {time_s: 95, sat: G04, signal: L1C, cycles: 3, lli: false}
-  random:
-    count: 10                             # [0]
+  random:                                 # about half of these come without LLI
+    count: 12                             # [0]
     start_s: 40                           # window [0, duration]
     end_s: 290
     max_cycles: 10                        # |cycles| uniform in 1..max_cycles [10]
-    lli_probability: 0.3                  # [0.3]
+    lli_probability: 0.5                  # [0.3]
     both_bands_probability: 0.3           # the same jump on all carriers of the satellite [0.3]
