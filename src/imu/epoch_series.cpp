@@ -61,6 +61,7 @@ EpochSeries resampleOntoEpochs(const std::vector<BoardSample>& s, const std::vec
   out.available.assign(n, 0);
   out.stuck.assign(n, 0);
   out.saturated.assign(n, 0);
+  out.fraction.assign(n, 0.0);
   if (s.empty()) return out;
   std::size_t j = 0;
   long warnedBracket = -1;
@@ -85,6 +86,7 @@ EpochSeries resampleOntoEpochs(const std::vector<BoardSample>& s, const std::vec
     const double u = span > 0 ? std::clamp((t - s[a].time) / span, 0.0, 1.0) : 0.0;
     out.gyro[k] = (1.0 - u) * s[a].gyro + u * s[b].gyro;
     out.accel[k] = (1.0 - u) * s[a].accel + u * s[b].accel;
+    out.fraction[k] = u;
     out.available[k] = 1;
     out.stuck[k] = stuck[a] || stuck[b];
     out.saturated[k] = s[a].saturated || s[b].saturated;

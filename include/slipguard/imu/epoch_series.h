@@ -3,6 +3,16 @@
 // instants (sub-2 ms offsets in sim_drive_a), so every IMU is linearly interpolated between the
 // two samples that bracket each epoch; an epoch whose bracket is wider than `maxGapS` (the IMU
 // dropped out) is marked unavailable. Epochs are t0 + k / rate, exact in GpsTime.
+//
+// Why linear interpolation and not the nearest sample: it keeps the timing right (a nearest
+// sample is up to half an interval late, which the consistency test would see as a fault while
+// turning), and it keeps the white-noise density: a sum over M epochs, which is what the
+// preintegration forms, has the variance of M raw samples (to 2 u (1 - u) of one sample). What it
+// lowers is each single sample's variance and correlates neighbours (interpolation_noise.h),
+// which estimators reading single samples or short taus would take for less noise (9 % at a 1 ms
+// offset). So the fraction u of every epoch is kept here, and the noise estimators divide its
+// known effect out (noise_estimation.h, allan_analysis.h): the weights and the written noise
+// model are the IMUs' own noise density, which is the noise the preintegration sees.
 #include "slipguard/core/time.h"
 #include "slipguard/core/warnings.h"
 #include "slipguard/imu/board_samples.h"
@@ -28,6 +38,7 @@ struct EpochSeries {
   std::vector<std::uint8_t> available;       // bracketed by samples no further apart than maxGapS
   std::vector<std::uint8_t> stuck;           // a bracketing sample belongs to a stuck run
   std::vector<std::uint8_t> saturated;       // a bracketing sample is at full scale
+  std::vector<double> fraction;              // u: epoch = (1 - u) earlier + u later sample (0 on a sample)
 };
 
 /// Marks runs of at least `minRun` consecutive samples whose six raw values are all identical
