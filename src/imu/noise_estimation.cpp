@@ -1,5 +1,7 @@
 #include "slipguard/imu/noise_estimation.h"
 
+#include "slipguard/imu/interpolation_noise.h"
+
 #include <Eigen/Dense>
 
 #include <algorithm>
@@ -48,6 +50,15 @@ std::map<int, ImuNoiseEstimate> estimateImuNoise(const std::map<int, EpochSeries
     }
     if (all) common.push_back(k);
   }
+  // What first differences read of each IMU's variance, over the epochs each branch uses.
+  std::vector<std::uint8_t> inCommon(epochs, 0);
+  for (std::size_t k : common) inCommon[k] = 1;
+  const bool own = n == 1 || common.size() < 10;
+  Eigen::VectorXd c(n);
+  for (int i = 0; i < n; ++i) {
+    const EpochSeries& s = series.at(ids[i]);
+    c[i] = differenceVarianceFactor(interpolationMix(s.fraction, own ? s.available : inCommon));
+  }
   for (int sensor = 0; sensor < 2; ++sensor) {
     for (int axis = 0; axis < 3; ++axis) {
       auto value = [&](int id, std::size_t k) {
@@ -55,23 +66,23 @@ std::map<int, ImuNoiseEstimate> estimateImuNoise(const std::map<int, EpochSeries
         return sensor == 0 ? s.gyro[k][axis] : s.accel[k][axis];
       };
       Eigen::VectorXd variance(n);
-      if (n == 1 || common.size() < 10) {
+      if (own) {
         for (int i = 0; i < n; ++i) {
           std::vector<double> x;
           const EpochSeries& s = series.at(ids[i]);
           for (std::size_t k = 0; k < epochs; ++k)
             if (s.available[k]) x.push_back(value(ids[i], k));
-          variance[i] = robustDifferenceVariance(x);
+          variance[i] = robustDifferenceVariance(x) / c[i];
         }
       } else if (n == 2) {
         std::vector<double> e;
         for (std::size_t k : common) e.push_back(value(ids[0], k) - value(ids[1], k));
-        variance.setConstant(robustDifferenceVariance(e) / 2.0);
+        variance.setConstant(robustDifferenceVariance(e) / (c[0] + c[1]));
       } else {
         Eigen::VectorXd v(n);
-        Eigen::MatrixXd a = Eigen::MatrixXd::Constant(n, n, 1.0 / ((n - 1.0) * (n - 1.0)));
+        Eigen::MatrixXd a(n, n);
         for (int i = 0; i < n; ++i) {
-          a(i, i) = 1.0;
+          for (int j = 0; j < n; ++j) a(i, j) = i == j ? c[j] : c[j] / ((n - 1.0) * (n - 1.0));
           std::vector<double> e;
           e.reserve(common.size());
           for (std::size_t k : common) {
@@ -85,7 +96,7 @@ std::map<int, ImuNoiseEstimate> estimateImuNoise(const std::map<int, EpochSeries
         variance = a.fullPivLu().solve(v);
         // A negative solution means the residuals are not independent white noise (e.g. a
         // common-mode term); keep every IMU at no less than 5 % of the mean residual variance.
-        const double floor = 0.05 * v.mean();
+        const double floor = 0.05 * v.mean() / c.mean();
         for (int i = 0; i < n; ++i) variance[i] = std::max(variance[i], floor);
       }
       for (int i = 0; i < n; ++i) {

@@ -7,6 +7,10 @@
 // differences, var = (1.4826 MAD(delta e))^2 / 2, which is blind to bias steps, stuck stretches
 // and slow motion differences. n = 2 splits var(x1 - x2) equally; n = 1 uses the IMU's own
 // differences (an upper bound that includes motion).
+// Off-grid IMUs: first differences of an IMU interpolated with mean b = u (1 - u) read
+// c = 1 - 3b of its variance (interpolation_noise.h), so each s_j^2 above enters as c_j s_j^2
+// and the system is solved with those factors: the result is the raw samples' variance (the
+// density times the rate), whatever the IMU's timing offset.
 #include "slipguard/imu/epoch_series.h"
 
 #include <Eigen/Core>
@@ -17,8 +21,8 @@
 namespace slipguard::imu {
 
 struct ImuNoiseEstimate {
-  Eigen::Vector3d gyroVariance = Eigen::Vector3d::Ones();   // per-sample, (rad/s)^2
-  Eigen::Vector3d accelVariance = Eigen::Vector3d::Ones();  // per-sample, (m/s^2)^2
+  Eigen::Vector3d gyroVariance = Eigen::Vector3d::Ones();   // per raw sample, (rad/s)^2 (= N^2 rate)
+  Eigen::Vector3d accelVariance = Eigen::Vector3d::Ones();  // per raw sample, (m/s^2)^2
 };
 
 /// Robust variance of white noise from its first differences: (1.4826 MAD)^2 / 2.
