@@ -3,6 +3,7 @@
 #include "slipguard/core/constants.h"
 #include "slipguard/core/error.h"
 #include "slipguard/io/atomic_file.h"
+#include "slipguard/imu/interpolation_noise.h"
 
 #include <algorithm>
 #include <cmath>
@@ -41,6 +42,27 @@ std::vector<std::vector<double>> signalStretches(const std::vector<Eigen::Vector
 }
 
 std::string axisName(int axis) { return std::string(1, "xyz"[axis]); }
+
+// The epochs of `stretches` where `usable` is set.
+std::vector<std::uint8_t> stretchMask(const std::vector<std::uint8_t>& usable, const std::vector<StaticInterval>& stretches) {
+  std::vector<std::uint8_t> mask(usable.size(), 0);
+  for (const StaticInterval& s : stretches)
+    for (std::size_t k = s.begin; k < s.end && k < usable.size(); ++k) mask[k] = usable[k];
+  return mask;
+}
+
+// b of the fused signal: its white noise is sum_i w_i^2 s_i^2 (1 - 3 b_i / m) / tau.
+double clusterInterpolationMix(const FusionResult& fusion, int sensor, int axis, const std::vector<std::uint8_t>& mask) {
+  double num = 0, den = 0;
+  for (int id : fusion.imuIds) {
+    const double w = (sensor == 0 ? fusion.gyroWeight : fusion.accelWeight).at(id);
+    const ImuNoiseEstimate& e = fusion.noise.at(id);
+    const double part = w * w * (sensor == 0 ? e.gyroVariance : e.accelVariance)[axis];
+    num += part * interpolationMix(fusion.perImu.at(id).fraction, mask);
+    den += part;
+  }
+  return den > 0 ? num / den : 0.0;
+}
 }  // namespace
 
 double arwDegPerRootHour(double n) { return n * constants::kRadToDeg * 60.0; }
@@ -126,8 +148,11 @@ std::vector<AllanSeries> analyseCluster(const FusionResult& fusion, const std::v
         a.curve = pooledAllanDeviation(pieces, dt);
         long longest = 0;
         for (const auto& p : pieces) longest = std::max<long>(longest, static_cast<long>(p.size()));
+        const std::vector<std::uint8_t> mask = stretchMask(usable, stretches);
+        a.interpolationMix = cluster ? clusterInterpolationMix(fusion, sensor, axis, mask)
+                                     : interpolationMix(fusion.perImu.at(std::stoi(name)).fraction, mask);
         // The usable taus are limited by the longest stretch, not by the pooled total.
-        a.params = extractAllanParameters(a.curve, longest);
+        a.params = extractAllanParameters(a.curve, longest, a.interpolationMix);
         out.push_back(std::move(a));
       }
     }

@@ -1,5 +1,7 @@
 #include "slipguard/imu/allan_parameters.h"
 
+#include "slipguard/imu/interpolation_noise.h"
+
 #include <Eigen/Dense>
 
 #include <algorithm>
@@ -14,7 +16,7 @@ constexpr long kMinClusters = 8;          // points with fewer independent clust
 // false if their normal matrix is singular. Variances are scaled by `scale` (~ their typical
 // size) so the normal matrix is well conditioned.
 bool solveActive(const std::vector<AllanPoint>& curve, std::size_t usable, const std::vector<double>& weights,
-                 const int active[3], double scale, Eigen::Vector3d& coef, Eigen::Vector3d& stdev) {
+                 const int active[3], double scale, double mix, Eigen::Vector3d& coef, Eigen::Vector3d& stdev) {
   std::vector<int> idx;
   for (int j = 0; j < 3; ++j)
     if (active[j]) idx.push_back(j);
@@ -23,7 +25,7 @@ bool solveActive(const std::vector<AllanPoint>& curve, std::size_t usable, const
   Eigen::VectorXd atb = Eigen::VectorXd::Zero(k);
   for (std::size_t i = 0; i < usable; ++i) {
     const double t = curve[i].tauS;
-    const double basis[3] = {1.0 / t, 1.0, t / 3.0};
+    const double basis[3] = {allanWhiteFactor(mix, curve[i].m) / t, 1.0, t / 3.0};
     Eigen::VectorXd row(k);
     for (int a = 0; a < k; ++a) row[a] = basis[idx[a]];
     const double w = weights[i] * scale * scale;
@@ -67,8 +69,13 @@ std::vector<double> allanLocalSlopes(const std::vector<AllanPoint>& curve) {
   return slopes;
 }
 
-AllanModelFit fitAllanModel(const std::vector<AllanPoint>& curve, std::size_t usable) {
+double AllanModelFit::measuredVariance(double tau, long m) const {
+  return whiteSq / tau * allanWhiteFactor(interpolationMix, m) + flatSq + rrwSq * tau / 3.0;
+}
+
+AllanModelFit fitAllanModel(const std::vector<AllanPoint>& curve, std::size_t usable, double interpolationMix) {
   AllanModelFit fit;
+  fit.interpolationMix = interpolationMix;
   usable = std::min(usable, curve.size());
   if (usable == 0) return fit;
   // Weights: var(sigma^2 estimate) ~ 2 sigma^4 / edf; sigma from the data first, then from the
@@ -88,11 +95,12 @@ AllanModelFit fitAllanModel(const std::vector<AllanPoint>& curve, std::size_t us
     for (int mask = 1; mask < 8; ++mask) {
       const int active[3] = {mask & 1, (mask >> 1) & 1, (mask >> 2) & 1};
       Eigen::Vector3d c, s;
-      if (!solveActive(curve, usable, weights, active, scale, c, s) || c.minCoeff() < 0) continue;
+      if (!solveActive(curve, usable, weights, active, scale, interpolationMix, c, s) || c.minCoeff() < 0) continue;
       double cost = 0;
       for (std::size_t i = 0; i < usable; ++i) {
         const double t = curve[i].tauS;
-        const double r = curve[i].adev * curve[i].adev - (c[0] / t + c[1] + c[2] * t / 3.0);
+        const double white = c[0] / t * allanWhiteFactor(interpolationMix, curve[i].m);
+        const double r = curve[i].adev * curve[i].adev - (white + c[1] + c[2] * t / 3.0);
         cost += weights[i] * r * r;
       }
       if (cost < bestCost) bestCost = cost, best = c, bestStd = s;
@@ -100,14 +108,14 @@ AllanModelFit fitAllanModel(const std::vector<AllanPoint>& curve, std::size_t us
     fit.whiteSq = best[0], fit.flatSq = best[1], fit.rrwSq = best[2];
     fit.whiteSqStd = bestStd[0], fit.flatSqStd = bestStd[1], fit.rrwSqStd = bestStd[2];
     for (std::size_t i = 0; i < usable; ++i) {
-      const double v = std::max(fit.variance(curve[i].tauS), 1e-300);
+      const double v = std::max(fit.measuredVariance(curve[i].tauS, curve[i].m), 1e-300);
       weights[i] = std::max(curve[i].edf, 1.0) / (2.0 * v * v);
     }
   }
   return fit;
 }
 
-AllanParameters extractAllanParameters(const std::vector<AllanPoint>& curve, long sampleCount) {
+AllanParameters extractAllanParameters(const std::vector<AllanPoint>& curve, long sampleCount, double interpolationMix) {
   AllanParameters p;
   if (curve.empty()) return p;
   std::size_t usable = 0;
@@ -116,7 +124,7 @@ AllanParameters extractAllanParameters(const std::vector<AllanPoint>& curve, lon
 
   // Bias instability: the minimum of the fitted curve over the usable taus (the measured curve's
   // own minimum is biased low by the estimation noise of its many long-tau points).
-  const AllanModelFit fit = fitAllanModel(curve, usable);
+  const AllanModelFit fit = fitAllanModel(curve, usable, interpolationMix);
   std::size_t iMin = 0;
   for (std::size_t i = 1; i < usable; ++i)
     if (fit.variance(curve[i].tauS) < fit.variance(curve[iMin].tauS)) iMin = i;
@@ -131,7 +139,7 @@ AllanParameters extractAllanParameters(const std::vector<AllanPoint>& curve, lon
     std::size_t iOne = 0;
     for (std::size_t i = 0; i < curve.size(); ++i)
       if (std::fabs(std::log(curve[i].tauS)) < std::fabs(std::log(curve[iOne].tauS))) iOne = i;
-    p.white = curve[iOne].adev * std::sqrt(curve[iOne].tauS);
+    p.white = curve[iOne].adev * std::sqrt(curve[iOne].tauS / allanWhiteFactor(interpolationMix, curve[iOne].m));
   }
   const double tauLast = curve[usable - 1].tauS;
   const bool significant = fit.rrwSq > 3.0 * fit.rrwSqStd;

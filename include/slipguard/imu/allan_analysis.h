@@ -10,6 +10,12 @@
 //   sigma_cluster / sigma_single = sqrt((1 + (N - 1) rho) / N)
 // (1/2 for N = 4, rho = 0).
 //
+// The IMUs were interpolated onto the cluster epochs (epoch_series.h), which lowers the short-tau
+// curve of each and of their weighted sum by a known shape (interpolation_noise.h): the white
+// noise is fitted with it, b being the IMU's mean u (1 - u) over the analysed epochs and, for the
+// cluster, the mix sum_i w_i^2 s_i^2 b_i / sum_i w_i^2 s_i^2 of its IMUs (weights w, per-sample
+// noise s from the fusion). The curves written stay as measured.
+//
 // Files: allan.csv  imu,sensor,axis,tau_s,adev_si,lower_si,upper_si,edf
 //        allan_params.csv (DESIGN.md) imu,sensor,axis,white_si,bias_instability_si,bi_tau_s,rrw_si,
 //                 arw_deg_rt_h,vrw_mg_rt_hz,bi_deg_h,bi_mg  (the draft's units; each row fills
@@ -33,6 +39,7 @@ struct AllanSeries {
   std::vector<AllanPoint> curve;
   AllanParameters params;
   long samples = 0;
+  double interpolationMix = 0;  // b the white noise was fitted with
 };
 
 /// Pooled overlapping Allan deviation over several stretches of one signal.

@@ -16,6 +16,10 @@
 //                     is false: B is then an upper bound).
 // When RRW is not observable, randomWalkOrBound() gives the largest K compatible with the curve:
 //   K <= sigma_min sqrt(3 / tau_min).
+// A signal linearly interpolated off its sampling instants (mean b = u (1 - u), see
+// interpolation_noise.h) has the white line lowered to N^2 / tau (1 - 3b / m) at m samples: with
+// `interpolationMix` = b the white term is fitted with that shape, so N is the density of the
+// noise, not of the interpolator (b = 0: the plain fit).
 #include "slipguard/imu/allan_deviation.h"
 
 #include <optional>
@@ -43,10 +47,14 @@ std::vector<double> allanLocalSlopes(const std::vector<AllanPoint>& curve);
 struct AllanModelFit {
   double whiteSq = 0, flatSq = 0, rrwSq = 0;
   double whiteSqStd = 0, flatSqStd = 0, rrwSqStd = 0;
+  double interpolationMix = 0;  // b: the white term of the measured curve is whiteSq / tau (1 - 3b / m)
+  /// The noise's own curve (the interpolator's loss taken out).
   double variance(double tau) const { return whiteSq / tau + flatSq + rrwSq * tau / 3.0; }
+  /// The curve as measured at cluster size m.
+  double measuredVariance(double tau, long m) const;
 };
-AllanModelFit fitAllanModel(const std::vector<AllanPoint>& curve, std::size_t usable);
+AllanModelFit fitAllanModel(const std::vector<AllanPoint>& curve, std::size_t usable, double interpolationMix = 0.0);
 
-AllanParameters extractAllanParameters(const std::vector<AllanPoint>& curve, long sampleCount);
+AllanParameters extractAllanParameters(const std::vector<AllanPoint>& curve, long sampleCount, double interpolationMix = 0.0);
 
 }  // namespace slipguard::imu
