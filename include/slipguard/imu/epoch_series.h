@@ -5,14 +5,16 @@
 // dropped out) is marked unavailable. Epochs are t0 + k / rate, exact in GpsTime.
 //
 // Why linear interpolation and not the nearest sample: it keeps the timing right (a nearest
-// sample is up to half an interval late, which the consistency test would see as a fault while
-// turning), and it keeps the white-noise density: a sum over M epochs, which is what the
-// preintegration forms, has the variance of M raw samples (to 2 u (1 - u) of one sample). What it
-// lowers is each single sample's variance and correlates neighbours (interpolation_noise.h),
-// which estimators reading single samples or short taus would take for less noise (9 % at a 1 ms
-// offset). So the fraction u of every epoch is kept here, and the noise estimators divide its
-// known effect out (noise_estimation.h, allan_analysis.h): the weights and the written noise
-// model are the IMUs' own noise density, which is the noise the preintegration sees.
+// sample is up to half an interval, 5 ms at 100 Hz, off: an error that grows with the rate of
+// change of the motion), and it keeps the white-noise density: a sum over M epochs, which is what
+// the preintegration forms, has the variance of M raw samples (to 2 u (1 - u) of one sample).
+// (Resampling the increments, each sample held over its interval and the integral differenced at
+// the epochs, is the same linear interpolation.) What it lowers is each single sample's variance,
+// and it correlates neighbours (interpolation_noise.h): estimators reading single samples or
+// short taus took that for less noise (the fused white noise read 6 % low at a 1 ms offset, 21 %
+// at 5 ms). So the fraction u of every epoch is kept here and the noise estimators divide its
+// known effect out (noise_estimation.h, allan_analysis.h): the weights and the written noise model
+// are the IMUs' own noise density, which is the noise the preintegration sees.
 #include "slipguard/core/time.h"
 #include "slipguard/core/warnings.h"
 #include "slipguard/imu/board_samples.h"

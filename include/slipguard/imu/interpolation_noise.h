@@ -13,8 +13,9 @@
 //   overlapping Allan  sigma^2(tau = m dt) = N^2 / tau (1 - 3b / m)
 // (the second difference of the interpolated integral is (1 - u) D_j + u D_{j+1} of the raw
 // ones, var(D) = 2m s^2 dt^2, cov(D_j, D_{j+1}) = (2m - 3) s^2 dt^2). At 100 Hz a 1 ms offset is
-// u = 0.1 or 0.9, b = 0.09: differences read 0.73 of the variance, the Allan point at 10 ms 0.73
-// and the white noise fitted over the curve about 9 % low; a 5 ms offset (b = 0.25) reads 0.25.
+// u = 0.1 or 0.9, b = 0.09: a single sample's sigma reads 9 % low, first differences 0.73 of the
+// variance, and the white noise fitted over the whole curve 6 % low (measured on white noise,
+// tests/imu/test_resample_noise.cpp); a 5 ms offset (b = 0.25): 29 %, 0.25 and 21 %.
 // A slowly drifting u is accounted for by its mean b over the epochs used. The estimators divide
 // these factors out: on-grid samples (b = 0) are read exactly as before.
 #include <cstdint>
