@@ -117,10 +117,10 @@ TEST(ImuComparison, ReadmeTableOnSimDriveAMeasuredNoise) {
             0)
       << out;
   const TableRow readme[] = {
-      {"1 x MPU6050 (IMU 0)", {0.0022, 0.042, 0.202, 4.33}, 2.5, 5.8, 0.15, 4.42, 0.17, 0.99},
-      {"4 x MPU6050 cluster", {0.0012, 0.023, 0.106, 1.95}, 3.5, 7.7, 0.14, 2.42, 0.17, 0.56},
+      {"1 x MPU6050 (IMU 0)", {0.0022, 0.041, 0.193, 4.13}, 2.5, 5.7, 0.15, 4.31, 0.17, 0.96},
+      {"4 x MPU6050 cluster", {0.0012, 0.023, 0.103, 1.92}, 3.4, 7.6, 0.14, 2.41, 0.17, 0.56},
   };
-  const TableNoise readmeNoise[] = {{0.190, 8.31, 0.2671, 0.1809}, {0.104, 3.84, 0.1453, 0.1052}};
+  const TableNoise readmeNoise[] = {{0.195, 7.92, 0.2741, 0.1761}, {0.106, 3.84, 0.1489, 0.1031}};
   io::CsvReader csv(dir + "/compare/compare_imus.csv");
   for (int r = 0; r < 2; ++r) expectCsvRow(csv, readmeNoise[r], readme[r]);
 }

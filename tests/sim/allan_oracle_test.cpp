@@ -6,9 +6,9 @@
 // 1-10: single-axis ratios 0.70-1.34, six-axis means 0.97-1.12, overall mean 1.03; white-noise
 // ratios 0.997-1.012), so a tighter single-axis bound would test luck, not the model.
 //
-// The IMU samples at zero timing offset here: the Allan command resamples each IMU onto the
-// cluster epochs, and linear interpolation at a sub-sample offset averages neighbouring samples,
-// which lowers the short-tau white noise it reads (by ~9 % at a 1 ms offset).
+// The IMU samples at zero timing offset here, so the oracle checks the Allan analysis alone: off
+// the cluster epochs, linear interpolation lowers the short-tau curve, which the white-noise fit
+// takes out (interpolation_noise.h; tested at 0, 1 and 5 ms in tests/imu/test_resample_noise.cpp).
 #include "test_support.h"
 
 #include "slipguard/core/constants.h"

@@ -163,19 +163,21 @@ TEST(VibrationEnvelope, StaticWindowOfTheExampleDriveGivesTheClusterWhiteNoise) 
   std::cout << "static window 0-28 s: ARW " << imu::arwDegPerRootHour(model.gyroWhite.mean()) << " deg/sqrt(h) (expected "
             << imu::arwDegPerRootHour(gyroExpected.mean()) << "), VRW " << imu::vrwMgPerRootHz(model.accelWhite.mean())
             << " mg/sqrt(Hz) (expected " << imu::vrwMgPerRootHz(accelExpected.mean()) << ")\n";
-  // README (demo): ARW 0.094 deg/sqrt(h), VRW 0.131 mg/sqrt(Hz), the presets predict 0.098 and
+  // README (demo): ARW 0.097 deg/sqrt(h), VRW 0.136 mg/sqrt(Hz), the presets predict 0.098 and
   // 0.138. 28 s give each axis to ~10 % (1 sigma) statistically; with this seed the simulation
   // is deterministic, so the measured ratios are asserted to 0.02, the means to 0.01: vibration
   // leaking into the static stretch again (6.2 deg/sqrt(h) before) or a weighting change fails.
+  // The IMUs sample at drawn offsets in [0, 2 ms): before the white-noise fit took the
+  // interpolation onto the epochs into account, the means read 0.963 and 0.953 of the presets.
   slipguard::test::expectReadmeFigure("demo static window 0-28 s: cluster ARW (deg/sqrt(h))", imu::arwDegPerRootHour(model.gyroWhite.mean()),
-                           0.094, 0.02);
+                           0.097, 0.02);
   slipguard::test::expectReadmeFigure("demo static window 0-28 s: cluster VRW (mg/sqrt(Hz))", imu::vrwMgPerRootHz(model.accelWhite.mean()),
-                           0.131, 0.02);
+                           0.136, 0.02);
   slipguard::test::expectReadmeFigure("presets: cluster ARW (deg/sqrt(h))", imu::arwDegPerRootHour(gyroExpected.mean()), 0.098, 0.01);
   slipguard::test::expectReadmeFigure("presets: cluster VRW (mg/sqrt(Hz))", imu::vrwMgPerRootHz(accelExpected.mean()), 0.138, 0.01);
-  EXPECT_NEAR(model.gyroWhite.mean() / gyroExpected.mean(), 0.963, 0.01);
-  EXPECT_NEAR(model.accelWhite.mean() / accelExpected.mean(), 0.953, 0.01);
-  const double gyroRatio[] = {0.970, 0.945, 0.973}, accelRatio[] = {0.935, 0.965, 0.957};
+  EXPECT_NEAR(model.gyroWhite.mean() / gyroExpected.mean(), 0.996, 0.01);
+  EXPECT_NEAR(model.accelWhite.mean() / accelExpected.mean(), 0.985, 0.01);
+  const double gyroRatio[] = {1.002, 0.985, 1.001}, accelRatio[] = {0.976, 0.994, 0.985};
   for (int a = 0; a < 3; ++a) {
     std::printf("  axis %d: white noise / preset gyro %.3f accel %.3f\n", a, model.gyroWhite[a] / gyroExpected[a],
                 model.accelWhite[a] / accelExpected[a]);
@@ -184,8 +186,8 @@ TEST(VibrationEnvelope, StaticWindowOfTheExampleDriveGivesTheClusterWhiteNoise) 
   }
 
   // The demo's comparison on the same window (README, "What the demo shows"): IMU 0 alone vs the
-  // cluster vs ADIS16465, horizontal 1 sigma after a 10 s gap 0.30 / 0.16 / 0.049 m, longest L1
-  // gap 2.2 / 3.2 / 6.2 s (deterministic for the seed: half a printed digit + 1 %).
+  // cluster vs ADIS16465, horizontal 1 sigma after a 10 s gap 0.29 / 0.14 / 0.049 m, longest L1
+  // gap 2.1 / 3.2 / 6.2 s (deterministic for the seed: half a printed digit + 1 %).
   ASSERT_EQ(slipguard::test::runCommand(bin + " fuse " + dir + "/sim/imu.csv --cluster " + dir + "/sim/cluster.yaml --imus 0 -o " +
                                             dir + "/single.csv --noise " + dir + "/single.yaml --noise-window 0 28",
                                         &out),
@@ -197,7 +199,7 @@ TEST(VibrationEnvelope, StaticWindowOfTheExampleDriveGivesTheClusterWhiteNoise) 
             0)
       << out;
   io::CsvReader csv(dir + "/compare/compare_imus.csv");
-  const double readmeH10[] = {0.30, 0.16, 0.049}, readmeGap[] = {2.2, 3.2, 6.2}, hDigit[] = {0.01, 0.01, 0.001};
+  const double readmeH10[] = {0.29, 0.14, 0.049}, readmeGap[] = {2.1, 3.2, 6.2}, hDigit[] = {0.01, 0.01, 0.001};
   std::vector<std::string> f;
   for (int r = 0; r < 3; ++r) {
     ASSERT_TRUE(csv.next(f));
