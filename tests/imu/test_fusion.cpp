@@ -69,7 +69,8 @@ void copySimWithEdit(const std::string& simDir, const std::string& dir,
 }
 
 // Per-sample sigma of the healthy fused output, per axis: its white noise from the Allan
-// deviation over the static first minute, N / sqrt(dt) (what the noise model will state).
+// deviation over the static first minute, N / sqrt(dt), read as measured (the noise model takes
+// the IMUs' sub-millisecond interpolation out and states 1.5-3 % more on sim_drive_a).
 Eigen::Vector3d fusedSigma(const FusionResult& r, bool gyro) {
   Eigen::Vector3d s;
   for (int axis = 0; axis < 3; ++axis) s[axis] = whiteOf(axisSeries(gyro ? r.gyro : r.accel, axis, 0, 6000), 0.01) / 0.1;

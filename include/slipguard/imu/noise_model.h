@@ -21,6 +21,11 @@
 //                                       #     allan_parameters.h)
 //   analysis_window_s: [t0, t1]         # the static stretch analysed (s since log start)
 //
+// The white noise is the density of the fused signal (interpolation_noise.h): its samples,
+// interpolated onto the cluster epochs, may each scatter up to sqrt(1 - 2u(1-u)) below
+// N/sqrt(dt), with neighbours correlated, but a sum over many epochs, as the preintegration
+// forms, has the variance of white samples of N/sqrt(dt): that is the figure to propagate.
+//
 // Reading accepts any subset of the optional keys being absent only for *_tau_s,
 // bias_random_walk_source and analysis_window_s.
 #include <Eigen/Core>
