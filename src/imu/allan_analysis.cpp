@@ -2,8 +2,8 @@
 
 #include "slipguard/core/constants.h"
 #include "slipguard/core/error.h"
-#include "slipguard/io/atomic_file.h"
 #include "slipguard/imu/interpolation_noise.h"
+#include "slipguard/io/atomic_file.h"
 
 #include <algorithm>
 #include <cmath>
