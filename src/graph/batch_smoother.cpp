@@ -21,13 +21,18 @@ SolverStage runStage(SessionProblem& problem, const std::string& name, int maxIt
   return stage;
 }
 
-// Marginal 3x3 covariance of every epoch's position from the whole batch. Fixed arcs are held
-// constant meanwhile: their DDs are held at integers (sigma 1e-3 cycles), so this changes the
-// result negligibly, and it keeps the factorisation banded (a free ambiguity couples every
-// epoch of its arc; the held ones would make the sparse QR fill in over the whole session).
-bool positionCovariances(SessionProblem& problem, const std::set<int>& fixedArcs, std::vector<EpochSolution>& epochs) {
+// Marginal covariances from the whole batch: every epoch's position, and in IMU sessions its
+// attitude (3x3 in the tangent space: a rotation in the ECEF frame, as EigenQuaternionManifold
+// perturbs on the left) and biases (6x6), from one factorisation. Fixed arcs are held constant
+// meanwhile: their DDs are held at integers (sigma 1e-3 cycles), so this changes the result
+// negligibly, and it keeps the factorisation banded (a free ambiguity couples every epoch of its
+// arc; the held ones would make the sparse QR fill in over the whole session).
+bool marginalCovariances(SessionProblem& problem, const std::set<int>& fixedArcs, std::vector<EpochSolution>& epochs) {
   std::vector<std::pair<const double*, const double*>> pairs;
-  for (auto& s : problem.states()) pairs.emplace_back(s.position, s.position);
+  for (auto& s : problem.states()) {
+    pairs.emplace_back(s.position, s.position);
+    if (problem.hasImu()) pairs.emplace_back(s.attitude, s.attitude), pairs.emplace_back(s.bias, s.bias);
+  }
   for (const int arc : fixedArcs) problem.problem().SetParameterBlockConstant(problem.ambiguity(arc));
   ceres::Covariance::Options co;
   co.algorithm_type = ceres::SPARSE_QR;
@@ -37,9 +42,15 @@ bool positionCovariances(SessionProblem& problem, const std::set<int>& fixedArcs
   for (const int arc : fixedArcs) problem.problem().SetParameterBlockVariable(problem.ambiguity(arc));
   if (!ok) return false;
   for (std::size_t k = 0; k < epochs.size(); ++k) {
-    double c[9];
-    covariance.GetCovarianceBlock(problem.states()[k].position, problem.states()[k].position, c);
+    const NavState& s = problem.states()[k];
+    double c[36];
+    covariance.GetCovarianceBlock(s.position, s.position, c);
     epochs[k].positionCovariance = Eigen::Map<Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(c);
+    if (!problem.hasImu()) continue;
+    covariance.GetCovarianceBlockInTangentSpace(s.attitude, s.attitude, c);
+    epochs[k].attitudeCovariance = Eigen::Map<Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(c);
+    covariance.GetCovarianceBlock(s.bias, s.bias, c);
+    epochs[k].biasCovariance = Eigen::Map<Eigen::Matrix<double, 6, 6, Eigen::RowMajor>>(c);
   }
   return true;
 }
@@ -121,7 +132,7 @@ SmootherResult runBatchSmoother(SessionProblem& problem, const SmootherOptions& 
     }
   }
   const auto start = std::chrono::steady_clock::now();
-  result.covarianceComputed = positionCovariances(problem, result.fixing.fixedArcs, result.epochs);
+  result.covarianceComputed = marginalCovariances(problem, result.fixing.fixedArcs, result.epochs);
   result.covarianceSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   for (std::size_t k = 0; k < states.size(); ++k) {
     EpochSolution& e = result.epochs[k];

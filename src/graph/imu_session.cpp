@@ -66,6 +66,8 @@ ImuSession readImuSession(const io::SolveConfig& config, WarningLog& warnings, c
   ImuSession s;
   s.rateHz = cluster.rateHz;
   s.imusFused = fusion.imuIds;
+  s.gyroWeight = fusion.gyroWeight;
+  s.accelWeight = fusion.accelWeight;
   s.faultsExcluded = static_cast<int>(fusion.faults.size());
   for (const auto& f : fusion.faults)
     warnings.warn(kWarnImuFault, "IMU " + std::to_string(f.imu) + " " + f.kind + " from " +

@@ -54,7 +54,9 @@ void writeSolutionPos(std::ostream& out, const SmootherResult& result, const io:
 
 void writeStatesCsv(std::ostream& out, const SmootherResult& result) {
   out << "gpst,x,y,z,vx,vy,vz,sdx,sdy,sdz,q,ns,carrier_dd,fixed_dd";
-  if (result.imu) out << ",qw,qx,qy,qz,roll_deg,pitch_deg,heading_deg,bgx,bgy,bgz,bax,bay,baz";
+  if (result.imu)
+    out << ",qw,qx,qy,qz,roll_deg,pitch_deg,heading_deg,bgx,bgy,bgz,bax,bay,baz,"
+           "sd_tilt_e_deg,sd_tilt_n_deg,sd_heading_deg,sd_bgx,sd_bgy,sd_bgz,sd_bax,sd_bay,sd_baz";
   out << '\n';
   char buf[320];
   for (const auto& e : result.epochs) {
@@ -71,6 +73,14 @@ void writeStatesCsv(std::ostream& out, const SmootherResult& result) {
                     e.attitude.x(), e.attitude.y(), e.attitude.z(), a.roll * constants::kRadToDeg,
                     a.pitch * constants::kRadToDeg, a.heading * constants::kRadToDeg, e.bias[0], e.bias[1], e.bias[2],
                     e.bias[3], e.bias[4], e.bias[5]);
+      out << buf;
+      // Attitude sigmas as rotations about the local east, north and up axes (deg).
+      const Eigen::Matrix3d R = rotationEcefToEnu(g.lat, g.lon);
+      const Eigen::Vector3d sdAttitude = (R * e.attitudeCovariance * R.transpose()).diagonal().cwiseSqrt();
+      const Eigen::Matrix<double, 6, 1> sdBias = e.biasCovariance.diagonal().cwiseSqrt();
+      std::snprintf(buf, sizeof buf, ",%.4f,%.4f,%.4f,%.3e,%.3e,%.3e,%.3e,%.3e,%.3e", sdAttitude[0] * constants::kRadToDeg,
+                    sdAttitude[1] * constants::kRadToDeg, sdAttitude[2] * constants::kRadToDeg, sdBias[0], sdBias[1],
+                    sdBias[2], sdBias[3], sdBias[4], sdBias[5]);
       out << buf;
     }
     out << '\n';
@@ -186,10 +196,17 @@ io::JsonObject solveSummary(const Session& session, const SessionProblem& proble
     const ImuSession& imu = *problem.imuSession();
     const ImuAlignment& a = problem.alignment();
     std::string ids;
-    for (const int id : imu.imusFused) ids += (ids.empty() ? "" : ",") + std::to_string(id);
+    io::JsonObject gyroWeights, accelWeights;
+    for (const int id : imu.imusFused) {
+      ids += (ids.empty() ? "" : ",") + std::to_string(id);
+      gyroWeights.add(std::to_string(id), imu.gyroWeight.at(id));
+      accelWeights.add(std::to_string(id), imu.accelWeight.at(id));
+    }
     j.add("imu", io::JsonObject()
                      .add("imus_fused", ids)
                      .add("faults_excluded", imu.faultsExcluded)
+                     .add("gyro_weights", gyroWeights)
+                     .add("accel_weights", accelWeights)
                      .add("gyro_white_rad_per_sqrt_s", imu.noise.gyroWhite.mean())
                      .add("accel_white_mps_per_sqrt_s", imu.noise.accelWhite.mean())
                      .add("gyro_bias_random_walk", imu.gyroRandomWalk.mean())

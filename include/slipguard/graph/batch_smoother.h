@@ -35,6 +35,8 @@ struct EpochSolution {
   // IMU sessions: the board's attitude body->ECEF and the fused IMU's biases.
   Eigen::Quaterniond attitude = Eigen::Quaterniond::Identity();
   ins::ImuBias bias = ins::ImuBias::Zero();
+  Eigen::Matrix3d attitudeCovariance = Eigen::Matrix3d::Zero();  // rad^2, rotation in the ECEF frame
+  Eigen::Matrix<double, 6, 6> biasCovariance = Eigen::Matrix<double, 6, 6>::Zero();
 };
 
 struct SolverStage {

@@ -23,6 +23,7 @@
 
 #include <Eigen/Core>
 
+#include <map>
 #include <vector>
 
 namespace slipguard::graph {
@@ -38,6 +39,7 @@ struct ImuSession {
   Eigen::Vector3d leverArm = Eigen::Vector3d::Zero();  // antenna phase centre from the fused IMU, body frame
   imu::ImuNoiseModel noiseModel;
   std::vector<int> imusFused;
+  std::map<int, double> gyroWeight, accelWeight;  // the fusion's weights, summing to 1
   int faultsExcluded = 0;
   double rateHz = 100.0;
 
