@@ -68,11 +68,7 @@ ImuSession readImuSession(const io::SolveConfig& config, WarningLog& warnings, c
   s.imusFused = fusion.imuIds;
   s.gyroWeight = fusion.gyroWeight;
   s.accelWeight = fusion.accelWeight;
-  s.faultsExcluded = static_cast<int>(fusion.faults.size());
-  for (const auto& f : fusion.faults)
-    warnings.warn(kWarnImuFault, "IMU " + std::to_string(f.imu) + " " + f.kind + " from " +
-                                     fusion.epochs[f.onset].toString(2) + ": excluded from the fusion until " +
-                                     fusion.epochs[f.end].toString(2));
+  s.faultsExcluded = static_cast<int>(fusion.faults.size());  // each one already warned about by the fusion
   for (std::size_t k = 0; k < fusion.epochs.size(); ++k) {
     if (!fusion.valid[k]) continue;
     const ins::InertialSample x = sampleOf(fusion, k);

@@ -190,5 +190,39 @@ TEST(SolveImu, OwnSimulatorBiasesAgreeWithTruthWithinTheirSigmas) {
   EXPECT_LT(worst, 4.0);
 }
 
+// An IMU that fails mid-drive (data/sim_imu_fault.yaml: IMU 2's z gyro steps by 1000 deg/h at
+// 150 s; data/sim_imu_stuck.yaml: IMU 1 frozen from 150 s): the fusion excludes it and the solve
+// stays within 20 % of the healthy drive (issue 9). Measured: h rms 2.4 / 2.3 / 2.3 mm, v rms
+// 2.2 / 2.3 / 2.3 mm (healthy / bias step / stuck), all 289 epochs fixed.
+TEST(SolveImu, AFailingImuIsExcludedAndTheSolveStaysWithin20PercentOfTheHealthyRun) {
+  // Returns the score and the number of faults the fusion excluded (summary.json).
+  auto solveScenario = [](const std::string& name, int& faultsExcluded) {
+    const std::string dir = testSubfolder(name);
+    sim::runSimulation(sim::loadScenario(std::string(SLIPGUARD_SOURCE_DIR) + "/data/" + name + ".yaml"), dir);
+    const auto config = solveYaml("rover: " + dir + "/rover.obs\nbase: " + dir + "/base.obs\nnav: [" + dir +
+                                      "/brdc.nav]\nsystems: [G, E, C]\n" + withImu(dir),
+                                  "solve");
+    std::ifstream summary(config.outputDir + "/summary.json");
+    const std::string json((std::istreambuf_iterator<char>(summary)), std::istreambuf_iterator<char>());
+    std::smatch m;
+    EXPECT_TRUE(std::regex_search(json, m, std::regex("\"faults_excluded\": ([0-9]+)")));
+    faultsExcluded = m.empty() ? -1 : std::stoi(m[1]);
+    return scoreAgainstTruth(solutionOf(config), io::readTruthCsv(dir + "/truth.csv"));
+  };
+  int faults = 0;
+  const auto healthy = solveScenario("sim_drive", faults);
+  print("healthy", healthy);
+  EXPECT_EQ(faults, 0);
+  for (const std::string faulty : {"sim_imu_fault", "sim_imu_stuck"}) {
+    const auto s = solveScenario(faulty, faults);
+    print(faulty, s);
+    EXPECT_EQ(faults, 1) << faulty << ": the faulty IMU was not excluded (once, to the end)";
+    EXPECT_EQ(s.epochs, healthy.epochs);
+    EXPECT_GE(s.fixRate, healthy.fixRate - 0.01);
+    EXPECT_LE(s.horizontalRms, 1.2 * healthy.horizontalRms) << faulty;
+    EXPECT_LE(s.verticalRms, 1.2 * healthy.verticalRms) << faulty;
+  }
+}
+
 }  // namespace
 }  // namespace slipguard::test

@@ -29,7 +29,6 @@
 namespace slipguard::graph {
 
 inline constexpr const char* kWarnOutsideImuSpan = "gnss_epoch_outside_imu_span";
-inline constexpr const char* kWarnImuFault = "imu_fault_excluded";
 
 struct ImuSession {
   std::vector<ins::InertialSample> samples;  // the virtual IMU, body (board) frame, SI, time ordered
