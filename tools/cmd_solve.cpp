@@ -67,9 +67,10 @@ void setupSolve(CLI::App& app) {
   cmd->add_option("--mode", o->mode, "batch (default) or window")->check(CLI::IsMember({"batch", "window"}));
   cmd->add_option("--frequencies", o->frequencies, "Bands per system: 1, 2 or 3 (overrides frequencies)")
       ->check(CLI::Range(1, 3));
-  cmd->add_flag("--no-imu", o->noImu, "Ignore imu/cluster of the config (GNSS-only)");
+  auto* noImu = cmd->add_flag("--no-imu", o->noImu, "Ignore imu/cluster of the config (GNSS-only)");
   cmd->add_option("--imu-select", o->imuSelect, "IMU ids of the cluster to fuse, e.g. 0,1,2,3 or 0 (overrides imu_select)")
-      ->delimiter(',');
+      ->delimiter(',')
+      ->excludes(noImu);
   cmd->add_flag("--plots", o->plots, "Also write solution.png (tools/plot_solution.py, needs python3-matplotlib)");
   cmd->callback([o] { runSolveCommand(*o); });
 }

@@ -36,3 +36,32 @@ TEST(SolveCommand, BadConfigExitsOneAndWritesNothing) {
   EXPECT_NE(log.find("solve.yaml"), std::string::npos) << log;
   EXPECT_FALSE(std::filesystem::exists(out + "/o"));
 }
+
+// With an IMU: --imu-select picks one IMU (states.csv gains attitude and biases, summary.json an
+// imu block); --no-imu solves GNSS-only from the same config; both together are refused.
+TEST(SolveCommand, ImuSelectAndNoImu) {
+  const std::string out = test::scratchDir();
+  std::string scenario = test::readFile(std::string(SLIPGUARD_SOURCE_DIR) + "/data/sim_drive.yaml");
+  scenario.replace(scenario.find("duration_s: 300"), 15, "duration_s: 60");
+  test::writeFile(out + "/drive.yaml", scenario);
+  std::string log;
+  ASSERT_EQ(test::runCommand(test::slipguardBinary() + " simulate " + out + "/drive.yaml -o " + out + "/sim", &log), 0) << log;
+  const std::string sim = out + "/sim";
+  test::writeFile(out + "/solve.yaml", "rover: " + sim + "/rover.obs\nbase: " + sim + "/base.obs\nnav: " + sim +
+                                           "/brdc.nav\nimu: " + sim + "/imu.csv\ncluster: " + sim +
+                                           "/cluster.yaml\nsystems: [G, E, C]\n");
+  ASSERT_EQ(test::runCommand(test::slipguardBinary() + " solve " + out + "/solve.yaml --imu-select 0 --out " + out + "/one",
+                             &log),
+            0)
+      << log;
+  EXPECT_NE(test::readFile(out + "/one/states.csv").find(",qw,qx,qy,qz,roll_deg,pitch_deg,heading_deg,bgx"),
+            std::string::npos);
+  EXPECT_NE(test::readFile(out + "/one/summary.json").find("\"imus_fused\": \"0\""), std::string::npos);
+  ASSERT_EQ(test::runCommand(test::slipguardBinary() + " solve " + out + "/solve.yaml --no-imu --out " + out + "/none", &log),
+            0)
+      << log;
+  EXPECT_EQ(test::readFile(out + "/none/states.csv").find(",qw"), std::string::npos);
+  EXPECT_EQ(test::readFile(out + "/none/summary.json").find("\"imu\""), std::string::npos);
+  EXPECT_NE(test::runCommand(test::slipguardBinary() + " solve " + out + "/solve.yaml --no-imu --imu-select 0", &log), 0);
+  EXPECT_NE(log.find("excludes"), std::string::npos) << log;
+}
