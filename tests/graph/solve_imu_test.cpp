@@ -4,6 +4,9 @@
 #include "solve_test_support.h"
 #include "states_csv.h"
 
+#include "slipguard/core/earth.h"
+#include "slipguard/graph/imu_session.h"
+#include "slipguard/ins/error_covariance.h"
 #include "slipguard/sim/scenario.h"
 #include "slipguard/sim/simulator.h"
 
@@ -221,6 +224,67 @@ TEST(SolveImu, AFailingImuIsExcludedAndTheSolveStaysWithin20PercentOfTheHealthyR
     EXPECT_GE(s.fixRate, healthy.fixRate - 0.01);
     EXPECT_LE(s.horizontalRms, 1.2 * healthy.horizontalRms) << faulty;
     EXPECT_LE(s.verticalRms, 1.2 * healthy.verticalRms) << faulty;
+  }
+}
+
+// Free-inertial error growth over an 8 s gap (sim_drive_a's tunnel is 8 s): from every smoothed
+// state, the fused IMU alone predicts the antenna 8 s ahead (ins::preintegrate with the
+// smoothed bias), scored against truth, beside what the error covariance of `ins-error` /
+// `compare-imus` predicts from the same noise model (1 sigma horizontal, biases at their
+// instability). Measured (RMS over 350 windows; predicted 1 sigma): cluster 0.014 m (0.062),
+// one MPU6050 0.027 m (0.113).
+TEST(SolveImu, EightSecondGapErrorGrowthClusterVsOneImuAgainstTheErrorModel) {
+  SLIPGUARD_REQUIRE_SHARED(dir, "sim_drive_a");
+  const auto truth = io::readTruthCsv(dir + "/truth.csv");
+  const double gap = 8.0;
+  std::map<std::string, double> rms, predicted;
+  for (const std::string select : {"[0, 1, 2, 3]", "[0]"}) {
+    const auto config = solveYaml(simDriveYaml(dir, withImu(dir) + "imu_select: " + select + "\n"), "solve");
+    WarningLog warnings;
+    warnings.setSink(nullptr);
+    const graph::ImuSession imu = graph::readImuSession(config, warnings);
+    const auto rows = readStatesCsv(config.outputDir + "/states.csv");
+    double sum = 0;
+    int n = 0;
+    for (const auto& r : rows) {
+      const GpsTime t0 = GpsTime::parse(std::to_string(r.at("gpst"))), t1 = t0 + gap;
+      Eigen::Vector3d truthAntenna;
+      if (t1 - imu.last() > 0.0 || !io::interpolateTruth(truth, t1, truthAntenna)) continue;
+      const Eigen::Quaterniond q = attitudeOf(r);
+      ins::ImuBias b;
+      b << r.at("bgx"), r.at("bgy"), r.at("bgz"), r.at("bax"), r.at("bay"), r.at("baz");
+      // From the antenna to the IMU: p = p_ant - C l, v = v_ant - C (w x l) + w_ie x C l.
+      const Eigen::Vector3d arm = q * imu.leverArm;
+      const Eigen::Vector3d w = imu.nearest(t0).omega_ib_b - b.head<3>();
+      const Eigen::Vector3d p = Eigen::Vector3d(r.at("x"), r.at("y"), r.at("z")) - arm;
+      const Eigen::Vector3d v = Eigen::Vector3d(r.at("vx"), r.at("vy"), r.at("vz")) - q * w.cross(imu.leverArm) +
+                                earthRotationEcef().cross(arm);
+      const ins::PredictedState j = ins::preintegrate(imu.samples, t0, t1, b, imu.noise).predict(p, v, q, normalGravityEcef(p), b);
+      const Eigen::Vector3d error = j.p + j.q * imu.leverArm - truthAntenna;
+      const Geodetic g = ecefToGeodetic(truthAntenna);
+      sum += (rotationEcefToEnu(g.lat, g.lon) * error).head<2>().squaredNorm();
+      ++n;
+    }
+    ASSERT_GT(n, 300);
+    rms[select] = std::sqrt(sum / n);
+    const Geodetic g = ecefToGeodetic(Eigen::Vector3d(rows.front().at("x"), rows.front().at("y"), rows.front().at("z")));
+    predicted[select] = ins::propagateErrorCovariance(imu.noiseModel, g.lat, {gap}).back().position.head<2>().norm();
+    std::cout << "IMUs " << select << ": horizontal error after " << gap << " s, RMS over " << n << " windows "
+              << rms[select] << " m; ins-error / compare-imus covariance 1 sigma " << predicted[select] << " m\n";
+  }
+  // The error model starts from residual biases at the bias instability, which is what a filter
+  // that has just converged knows; the smoother, which sees the whole drive, knows the biases
+  // (and the tilt they trade against) far better, so the measured errors are well inside the
+  // model's 1 sigma: 0.23 of it for both. What the model must get right is the cluster's
+  // advantage: measured 0.53 of one IMU's error, predicted 0.55.
+  const std::string cluster = "[0, 1, 2, 3]", single = "[0]";
+  const double measuredRatio = rms[cluster] / rms[single], predictedRatio = predicted[cluster] / predicted[single];
+  std::cout << "cluster / one IMU after " << gap << " s: measured " << measuredRatio << ", predicted " << predictedRatio << "\n";
+  EXPECT_NEAR(measuredRatio, predictedRatio, 0.1);
+  EXPECT_LT(measuredRatio, 0.65);
+  for (const auto& [select, value] : rms) {
+    EXPECT_LT(value, 0.35 * predicted[select]) << select;
+    EXPECT_GT(value, 0.15 * predicted[select]) << select;
   }
 }
 
