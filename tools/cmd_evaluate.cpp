@@ -73,6 +73,9 @@ void runEvaluate(const EvaluateOptions& o) {
   std::printf("{\"epochs\": %zu, \"fix_rate\": %.4f, \"h_rms_m\": %.4f, \"v_rms_m\": %.4f, \"h_p95_m\": %.4f, "
               "\"wrong_fix_rate\": %.4f",
               a.epochs, a.fixRate, a.horizontalRms, a.verticalRms, a.horizontalP95, a.wrongFixRate);
+  if (a.bridged)
+    std::printf(", \"imu_bridged_epochs\": %zu, \"imu_bridged_h_rms_m\": %.4f, \"imu_bridged_h_max_m\": %.4f", a.bridged,
+                a.bridgedHorizontalRms, a.bridgedHorizontalMax);
   if (slips) {
     const io::SlipScore& s = *slips;
     std::printf(", \"injected\": %zu, \"detected\": %zu, \"repaired_exact\": %zu, \"false_alarms\": %zu, "

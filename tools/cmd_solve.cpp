@@ -38,8 +38,11 @@ void runSolveCommand(const SolveCliOptions& o) {
   }
   WarningLog warnings;
   const graph::SolveRunReport r = graph::runSolve(config, warnings, cli::progressFor("solve"));
-  std::printf("solve: %zu epochs: %zu fixed (%.1f %%), %zu float, %zu code only\n", r.epochs, r.fixedEpochs,
-              r.epochs ? 100.0 * r.fixedEpochs / r.epochs : 0.0, r.floatEpochs, r.codeOnlyEpochs);
+  const std::size_t gnssEpochs = r.epochs - r.bridgedEpochs;
+  std::printf("solve: %zu epochs: %zu fixed (%.1f %%), %zu float, %zu code only", gnssEpochs, r.fixedEpochs,
+              gnssEpochs ? 100.0 * r.fixedEpochs / gnssEpochs : 0.0, r.floatEpochs, r.codeOnlyEpochs);
+  if (r.bridgedEpochs) std::printf("; %zu IMU-only in GNSS gaps (Q 7)", r.bridgedEpochs);
+  std::printf("\n");
   std::printf("solve: %zu ambiguity arcs, %zu of %zu DD ambiguities fixed (ratio %.1f)%s%s\n", r.arcs,
               r.fixedAmbiguities, r.ddAmbiguities, r.ratio, r.fixingReason.empty() ? "" : ": ",
               r.fixingReason.c_str());

@@ -78,16 +78,18 @@ def main():
     ax = axes[0]
     for i, name in enumerate("ENU"):
         ax.plot(t - t0, enu[:, i], lw=0.8, label=name)
-    colours = {1: "tab:green", 2: "tab:orange", 4: "tab:red"}
+    colours = {1: "tab:green", 2: "tab:orange", 4: "tab:red", 7: "tab:purple"}
     lim = max(0.02, min(5.0, np.percentile(np.abs(enu), 99) * 1.2))
     for k, c in colours.items():
         sel = q == k
         ax.scatter(t[sel] - t0, np.full(sel.sum(), -lim * 0.95), s=6, c=c,
-                   label={1: "fix", 2: "float", 4: "code only"}[k])
+                   label={1: "fix", 2: "float", 4: "code only", 7: "IMU only (GNSS gap)"}[k])
     ax.set_ylim(-lim, lim)
     ax.set_ylabel("m")
-    fix_rate = 100.0 * (q == 1).mean()
-    ax.set_title(f"position {label}; fixed {fix_rate:.1f} % of {len(t)} epochs")
+    gnss = q != 7
+    fix_rate = 100.0 * (q[gnss] == 1).mean() if gnss.any() else 0.0
+    bridged = f", {int((~gnss).sum())} IMU-only" if (~gnss).any() else ""
+    ax.set_title(f"position {label}; fixed {fix_rate:.1f} % of {int(gnss.sum())} GNSS epochs{bridged}")
     ax.legend(ncol=6, fontsize=8)
     ax.grid(alpha=0.3)
 

@@ -59,7 +59,8 @@ bool marginalCovariances(SessionProblem& problem, const std::set<int>& fixedArcs
 
 EpochCounts countEpochs(const std::vector<EpochSolution>& epochs) {
   EpochCounts c;
-  for (const auto& e : epochs) (e.quality == 1 ? c.fixed : e.quality == 2 ? c.floating : c.codeOnly)++;
+  for (const auto& e : epochs)
+    (e.quality == 1 ? c.fixed : e.quality == 2 ? c.floating : e.quality == 7 ? c.bridged : c.codeOnly)++;
   return c;
 }
 
@@ -138,6 +139,7 @@ SmootherResult runBatchSmoother(SessionProblem& problem, const SmootherOptions& 
     EpochSolution& e = result.epochs[k];
     e.satellites = static_cast<int>(satellites[k].size());
     if (e.carrierDds > 0) e.quality = 2;
+    if (problem.session().epochs[k].imuOnly) e.quality = 7;
     // Fixed: enough satellites' held DDs agree with the solution (counted in satellites, so two
     // bands of three satellites are not "4 DDs"), and they determine the position (a fix with
     // 5 satellites low in one part of the sky can still be decimetres off).

@@ -178,7 +178,10 @@ io::JsonObject solveSummary(const Session& session, const SessionProblem& proble
       .add("fixed_epochs", counts.fixed)
       .add("float_epochs", counts.floating)
       .add("code_only_epochs", counts.codeOnly)
-      .add("fix_rate", result.epochs.empty() ? 0.0 : static_cast<double>(counts.fixed) / result.epochs.size())
+      .add("imu_bridged_epochs", counts.bridged)
+      .add("fix_rate", result.epochs.size() == counts.bridged
+                           ? 0.0
+                           : static_cast<double>(counts.fixed) / (result.epochs.size() - counts.bridged))
       .add("converged", result.converged)
       .add("covariance_computed", result.covarianceComputed)
       .add("systems", config.systems)

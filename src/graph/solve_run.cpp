@@ -32,6 +32,32 @@ void keepEpochsInsideImuSpan(Session& session, const ImuSession& imu, const io::
                 config.imu);
   session.epochs = std::move(kept);
 }
+
+// IMU sessions carry states through GNSS gaps (a tunnel): one at every missing epoch of the
+// rover's interval, with no GNSS factor, tied to its neighbours by the IMU factors alone. They
+// start halfway between the neighbours' SPP states; solution.pos reports them with Q = 7.
+void insertImuBridgeEpochs(Session& session, double maxGapS) {
+  std::vector<SessionEpoch> out;
+  for (std::size_t k = 0; k < session.epochs.size(); ++k) {
+    if (k > 0) {
+      const SessionEpoch &a = session.epochs[k - 1], &b = session.epochs[k];
+      const double gap = b.time - a.time;
+      const int missing = static_cast<int>(std::lround(gap / session.interval)) - 1;
+      if (missing > 0 && gap <= maxGapS) {
+        for (int m = 1; m <= missing; ++m) {
+          SessionEpoch e;
+          e.time = a.time + m * session.interval;
+          const double f = (e.time - a.time) / gap;
+          e.sppPosition = a.sppPosition + f * (b.sppPosition - a.sppPosition);
+          e.imuOnly = true;
+          out.push_back(e);
+        }
+      }
+    }
+    out.push_back(std::move(session.epochs[k]));
+  }
+  session.epochs = std::move(out);
+}
 }  // namespace
 
 SolveRunReport runSolve(const io::SolveConfig& config, WarningLog& warnings, const io::ProgressFn& progress) {
@@ -45,6 +71,7 @@ SolveRunReport runSolve(const io::SolveConfig& config, WarningLog& warnings, con
   if (!config.imu.empty()) {
     imu = readImuSession(config, warnings, progress);
     keepEpochsInsideImuSpan(session, *imu, config, warnings);
+    insertImuBridgeEpochs(session, config.maxImuBridgeSeconds);
   }
   timings.readSeconds = since(start);
 
@@ -69,6 +96,7 @@ SolveRunReport runSolve(const io::SolveConfig& config, WarningLog& warnings, con
   report.fixedEpochs = counts.fixed;
   report.floatEpochs = counts.floating;
   report.codeOnlyEpochs = counts.codeOnly;
+  report.bridgedEpochs = counts.bridged;
   report.arcs = problem.arcs().size();
   report.ddAmbiguities = result.fixing.dds.size();
   for (const auto& dd : result.fixing.dds) report.fixedAmbiguities += dd.fixed.has_value();

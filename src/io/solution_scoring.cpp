@@ -17,12 +17,19 @@ AccuracyScore scoreAccuracy(const std::vector<SolutionPoint>& solution,
   std::vector<double> horizontal;
   double sumH2 = 0.0, sumV2 = 0.0;
   std::size_t wrong = 0;
+  double bridgedH2 = 0.0;
   for (const auto& p : solution) {
     const auto truth = truthAt(p.time);
     if (!truth) continue;
     const Geodetic g = ecefToGeodetic(*truth);
     const Eigen::Vector3d enu = rotationEcefToEnu(g.lat, g.lon) * (p.position - *truth);
     const double h = enu.head<2>().norm();
+    if (p.quality == 7) {
+      ++s.bridged;
+      bridgedH2 += h * h;
+      s.bridgedHorizontalMax = std::max(s.bridgedHorizontalMax, h);
+      continue;
+    }
     horizontal.push_back(h);
     sumH2 += h * h;
     sumV2 += enu.z() * enu.z();
@@ -32,6 +39,7 @@ AccuracyScore scoreAccuracy(const std::vector<SolutionPoint>& solution,
       if (enu.norm() > wrongFixThreshold) ++wrong;
     }
   }
+  if (s.bridged) s.bridgedHorizontalRms = std::sqrt(bridgedH2 / s.bridged);
   if (s.epochs == 0) return s;
   s.fixRate = static_cast<double>(s.fixed) / s.epochs;
   s.horizontalRms = std::sqrt(sumH2 / s.epochs);

@@ -49,7 +49,8 @@ SolveConfig readSolveConfig(const std::string& path) {
       "rover", "base", "nav", "base_position_ecef", "base_position_llh", "imu", "cluster", "imu_select", "imu_noise", "mode",
       "window_s", "systems", "frequencies", "elevation_mask_deg", "output_dir", "code_sigma_m", "carrier_sigma_m",
       "doppler_sigma_mps", "motion_q_horizontal", "motion_q_vertical", "max_gap_s", "ratio_threshold",
-      "min_success_rate", "min_fixed_ambiguities", "min_fixed_per_epoch", "max_fixed_sigma_m", "max_iterations"};
+      "min_success_rate", "min_fixed_ambiguities", "min_fixed_per_epoch", "max_fixed_sigma_m", "max_iterations",
+      "max_imu_bridge_s"};
   for (const auto& kv : root) {
     const std::string key = kv.first.as<std::string>();
     if (!known.count(key)) throw Error("unknown key '" + key + "'", path, lineOf(kv.first));
@@ -143,6 +144,11 @@ SolveConfig readSolveConfig(const std::string& path) {
   c.minFixedPerEpoch = integer(root, "min_fixed_per_epoch", path, c.minFixedPerEpoch, 1, 100);
   c.maxFixedSigmaM = positive(root, "max_fixed_sigma_m", path, c.maxFixedSigmaM);
   c.maxIterations = integer(root, "max_iterations", path, c.maxIterations, 1, 10000);
+  if (root["max_imu_bridge_s"]) {
+    c.maxImuBridgeSeconds = yamlDouble(root, "max_imu_bridge_s", path);
+    if (!(c.maxImuBridgeSeconds >= 0))
+      throw Error("'max_imu_bridge_s': must be 0 (no IMU-only states) or more", path, lineOf(root["max_imu_bridge_s"]));
+  }
   return c;
 }
 

@@ -48,7 +48,8 @@ AttitudeScore scoreAttitude(const std::string& statesCsv, const std::vector<io::
 
 void print(const std::string& name, const io::AccuracyScore& s) {
   std::cout << name << ": " << s.epochs << " epochs, fix " << 100.0 * s.fixRate << " %, wrong " << 100.0 * s.wrongFixRate
-            << " %, h rms " << 1e3 * s.horizontalRms << " mm, v rms " << 1e3 * s.verticalRms << " mm\n";
+            << " %, h rms " << 1e3 * s.horizontalRms << " mm, v rms " << 1e3 * s.verticalRms << " mm; IMU-only "
+            << s.bridged << ", h rms " << 1e3 * s.bridgedHorizontalRms << " mm, worst " << 1e3 * s.bridgedHorizontalMax << " mm\n";
 }
 
 // Issue 9: with the 4-IMU cluster >= 95 % fixed, <= 1 % wrong, horizontal RMS <= 5 cm, roll/pitch
@@ -69,6 +70,10 @@ TEST(SolveImu, SimDriveClusterBeatsGnssOnlyAndGetsTheAttitude) {
   EXPECT_LT(imu.horizontalRms, 0.0045);
   EXPECT_LT(imu.verticalRms, 0.019);
   EXPECT_LT(imu.horizontalRms, gnss.horizontalRms);
+  // The 8 s tunnel and the 2 s bridge: 10 IMU-only states (Q 7). Measured: 5.2 mm RMS, 6.7 mm worst.
+  EXPECT_EQ(imu.bridged, 10u);
+  EXPECT_LT(imu.bridgedHorizontalMax, 0.0085);
+  EXPECT_EQ(gnss.bridged, 0u);
   const AttitudeScore a = scoreAttitude(imuConfig.outputDir + "/states.csv", truth, 90.0);
   std::cout << "attitude: worst tilt " << a.worstTilt << " deg, heading " << a.worstHeading << " deg, after the turn "
             << a.worstHeadingAfterTurn << " deg\n";
@@ -108,6 +113,11 @@ TEST(SolveImu, SimDriveSingleImu) {
   EXPECT_GE(s.fixRate, 0.99);
   EXPECT_EQ(s.wrongFixRate, 0.0);
   EXPECT_LT(s.horizontalRms, 0.0045);
+  // Through the tunnel one MPU6050 does worse than the cluster (5.2 mm RMS, 6.7 mm worst).
+  // Measured: 7.7 mm RMS, 10.6 mm worst.
+  EXPECT_EQ(s.bridged, 10u);
+  EXPECT_GT(s.bridgedHorizontalRms, 0.0065);
+  EXPECT_LT(s.bridgedHorizontalMax, 0.013);
   const AttitudeScore a = scoreAttitude(config.outputDir + "/states.csv", truth, 90.0);
   std::cout << "IMU 0 attitude: worst tilt " << a.worstTilt << " deg, heading " << a.worstHeading << " deg, after the turn "
             << a.worstHeadingAfterTurn << " deg\n";

@@ -27,6 +27,21 @@ TEST(SolutionScoring, AccuracyInLocalFrame) {
   EXPECT_DOUBLE_EQ(score.wrongFixRate, 0.5);
 }
 
+TEST(SolutionScoring, ImuOnlyEpochsAreScoredApart) {
+  // Two fixed epochs at 1 cm east and two IMU-only (Q 7) at 3 and 4 cm north.
+  std::vector<io::SolutionPoint> sol;
+  const double east[] = {0.01, 0.01, 0.0, 0.0}, north[] = {0, 0, 0.03, 0.04};
+  const int q[] = {1, 1, 7, 7};
+  for (int i = 0; i < 4; ++i) sol.push_back({GpsTime(100 + i, 0.0), enuToEcef({east[i], north[i], 0.0}, kOrigin), q[i]});
+  const auto score = io::scoreAccuracy(sol, [](const GpsTime&) { return std::optional<Eigen::Vector3d>(kOrigin); });
+  EXPECT_EQ(score.epochs, 2u);
+  EXPECT_DOUBLE_EQ(score.fixRate, 1.0);
+  EXPECT_NEAR(score.horizontalRms, 0.01, 1e-6);
+  EXPECT_EQ(score.bridged, 2u);
+  EXPECT_NEAR(score.bridgedHorizontalRms, std::sqrt((0.03 * 0.03 + 0.04 * 0.04) / 2), 1e-6);
+  EXPECT_NEAR(score.bridgedHorizontalMax, 0.04, 1e-6);
+}
+
 TEST(SolutionScoring, SlipMatching) {
   std::vector<io::SlipTruth> truth = {{GpsTime(10, 0), "G05", "L1C", 3, 0, "injected"},
                                       {GpsTime(20, 0), "E11", "L5Q", -1, 1, "injected"},

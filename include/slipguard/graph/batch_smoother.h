@@ -28,7 +28,7 @@ struct EpochSolution {
   Eigen::Vector3d position = Eigen::Vector3d::Zero();  // antenna, ECEF
   Eigen::Vector3d velocity = Eigen::Vector3d::Zero();
   Eigen::Matrix3d positionCovariance = Eigen::Matrix3d::Zero();  // ECEF, marginal of the batch
-  int quality = 2;        // 1 fix, 2 float, 4 code only (RTKLIB's Q)
+  int quality = 2;        // 1 fix, 2 float, 4 code only, 7 IMU only in a GNSS gap (RTKLIB's Q, 7 = dead reckoning)
   int satellites = 0;     // satellites in the epoch's double differences (references included)
   int carrierDds = 0, fixedDds = 0;
   double ratio = 0;
@@ -70,7 +70,7 @@ struct SmootherOptions {
 
 /// Epochs by quality: fixed (Q=1), float (Q=2), code only (Q=4).
 struct EpochCounts {
-  std::size_t fixed = 0, floating = 0, codeOnly = 0;
+  std::size_t fixed = 0, floating = 0, codeOnly = 0, bridged = 0;
 };
 EpochCounts countEpochs(const std::vector<EpochSolution>& epochs);
 

@@ -56,6 +56,7 @@ struct SessionEpoch {
   std::map<gnss::SatId, SatelliteGeometry> geometry;
   std::vector<gnss::DoubleDifferenceSet> sets;  // code, carrier, Doppler of the selected bands
   std::vector<CarrierSingleDifference> carriers;
+  bool imuOnly = false;  // inserted in a GNSS gap of an IMU session: a state with no GNSS factor
 };
 
 struct Session {

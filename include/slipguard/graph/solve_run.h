@@ -7,7 +7,7 @@
 namespace slipguard::graph {
 
 struct SolveRunReport {
-  std::size_t epochs = 0, fixedEpochs = 0, floatEpochs = 0, codeOnlyEpochs = 0;
+  std::size_t epochs = 0, fixedEpochs = 0, floatEpochs = 0, codeOnlyEpochs = 0, bridgedEpochs = 0;
   std::size_t arcs = 0, ddAmbiguities = 0, fixedAmbiguities = 0;
   double ratio = 0, totalSeconds = 0;
   bool converged = true;

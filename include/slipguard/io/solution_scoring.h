@@ -30,6 +30,10 @@ struct AccuracyScore {
   double verticalRms = 0.0;      // m
   double horizontalP95 = 0.0;    // m
   double wrongFixRate = 0.0;     // fixed epochs with a 3D error > wrongFixThreshold, / fixed
+  // Epochs with Q = 7 (dead reckoning: slipguard's IMU-only states in GNSS gaps) are scored
+  // apart and left out of everything above, which stays comparable with a GNSS-only solution.
+  std::size_t bridged = 0;
+  double bridgedHorizontalRms = 0.0, bridgedHorizontalMax = 0.0;  // m
 };
 
 /// `truthAt(t)` gives the true ECEF position at t, or nullopt where there is none (those
