@@ -62,6 +62,25 @@ TEST(SolveConfig, AllKeys) {
   EXPECT_DOUBLE_EQ(c.maxGapSeconds, 4.0);
 }
 
+TEST(SolveConfig, ImuKeys) {
+  const std::string dir = setup("rover: rover.obs\nbase: base.obs\nnav: brdc.nav\n");
+  test::writeFile(dir + "/imu.csv", "gpst,imu,gx,gy,gz,ax,ay,az\n");
+  test::writeFile(dir + "/cluster.yaml", "imus: []\n");
+  test::writeFile(dir + "/noise.yaml", "rate_hz: 100\n");
+  test::writeFile(dir + "/solve.yaml", "rover: rover.obs\nbase: base.obs\nnav: brdc.nav\nimu: imu.csv\ncluster: cluster.yaml\n"
+                                 "imu_select: [0, 2]\nimu_noise: noise.yaml\nmax_imu_bridge_s: 12\n");
+  const SolveConfig c = readSolveConfig(dir + "/solve.yaml");
+  EXPECT_EQ(c.imu, dir + "/imu.csv");
+  EXPECT_EQ(c.cluster, dir + "/cluster.yaml");
+  EXPECT_EQ(c.imuNoise, dir + "/noise.yaml");
+  EXPECT_EQ(c.imuSelect, (std::vector<int>{0, 2}));
+  EXPECT_DOUBLE_EQ(c.maxImuBridgeSeconds, 12.0);
+  test::writeFile(dir + "/solve.yaml", "rover: rover.obs\nbase: base.obs\nnav: brdc.nav\ncluster: cluster.yaml\n");
+  EXPECT_THROW(readSolveConfig(dir + "/solve.yaml"), Error);
+  test::writeFile(dir + "/solve.yaml", "rover: rover.obs\nbase: base.obs\nnav: brdc.nav\nmax_imu_bridge_s: -1\n");
+  EXPECT_THROW(readSolveConfig(dir + "/solve.yaml"), Error);
+}
+
 TEST(SolveConfig, BadInputNamesFileLineAndKey) {
   const std::string base = "rover: rover.obs\nbase: base.obs\nnav: brdc.nav\n";
   EXPECT_NE(errorOf(base + "elevation_msk: 10\n").find("unknown key 'elevation_msk'"), std::string::npos);
