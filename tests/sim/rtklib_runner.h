@@ -28,7 +28,7 @@ inline std::string rtklibConfig(const Eigen::Vector3d& base) {
                 "pos1-ionoopt       =brdc\n"
                 "pos1-tropopt       =saas\n"
                 "pos1-sateph        =brdc\n"
-                "pos1-navsys        =13\n"  // GPS + Galileo + BeiDou
+                "pos1-navsys        =41\n"  // GPS 1 + Galileo 8 + BeiDou 32
                 "pos2-armode        =continuous\n"
                 "pos2-arthres       =3\n"
                 "out-solformat      =xyz\n"
