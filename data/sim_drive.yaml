@@ -1,10 +1,11 @@
 # slipguard simulate scenario: a 5-minute drive on the nominal constellation, through what makes
 # RTK hard in a city: trees and a downtown street canyon that hide the low satellites, overpasses
 # and an 8 s tunnel that cut them all (every satellite comes back with new ambiguities), urban
-# multipath and slips without a loss-of-lock flag. RTKLIB with data/rtklib_rtk.conf (tools/demo.sh)
-# fixes 78 % of its epochs forward, 79 % combined, 3-4 % of those wrongly; that file's navsys = 13
-# is GPS + GLONASS + Galileo, so BeiDou is left out (with it: 96 / 98 %). It starts with 30 s
-# standing still, for the IMU's alignment and its noise model.
+# multipath and 41 slip events, most of them without a loss-of-lock flag (49 carrier jumps, 37
+# without LLI). RTKLIB with data/rtklib_rtk.conf (tools/demo.sh: G+E+C, navsys = 41, the systems
+# slipguard solves) fixes 62 % of its epochs forward and 84 % combined, 2.2 / 1.6 % of those
+# wrongly (it was 96 / 98 % with 12 random slips, half with LLI). It starts with 30 s standing
+# still, for the IMU's alignment and its noise model.
 # Every key is shown here with a comment; keys left out take the default in brackets.
 # Run: slipguard simulate data/sim_drive.yaml -o out/sim
 # Writes into the -o folder: imu.csv (raw counts), cluster.yaml, calib_imuN.yaml, truth.csv
@@ -114,10 +115,10 @@ outages:
 slips:
   listed:                                 # at the first epoch at or after time_s
     - {time_s: 95, sat: G04, signal: L1C, cycles: 3, lli: false}
-  random:                                 # about half of these come without LLI
-    count: 12                             # [0]
+  random:                                 # 4 in 5 of these come without LLI
+    count: 40                             # [0]
     start_s: 40                           # window [0, duration]
     end_s: 290
     max_cycles: 10                        # |cycles| uniform in 1..max_cycles [10]
-    lli_probability: 0.5                  # [0.3]
+    lli_probability: 0.2                  # [0.3]
     both_bands_probability: 0.3           # the same jump on all carriers of the satellite [0.3]

@@ -64,9 +64,9 @@ slips:
   listed:
     - {time_s: 95, sat: G04, signal: L1C, cycles: 3, lli: false}
   random:
-    count: 12
+    count: 40
     start_s: 40
     end_s: 290
     max_cycles: 10
-    lli_probability: 0.5
+    lli_probability: 0.2
     both_bands_probability: 0.3
