@@ -1,13 +1,18 @@
 # Example configuration of `slipguard solve` (every key; paths are relative to this file).
-# tools/demo.sh writes one like it next to the simulated drive and solves it.
+# tools/demo.sh solves its simulated drive (demo_out/sim) with it: with the 4 IMUs, with
+# --imu-select 0 and with --no-imu.
 rover: ../demo_out/sim/rover.obs         # rover RINEX 2.1x / 3.0x observations
 base: ../demo_out/sim/base.obs           # base station observations
 nav: [../demo_out/sim/brdc.nav]          # one or more broadcast navigation files (merged)
 # base_position_ecef: [x, y, z]          # m; or base_position_llh: [lat_deg, lon_deg, h_m];
                                          # default: APPROX POSITION XYZ of the base file
-# imu: imu.csv                           # IMU cluster log (the IMU factors are the next issue:
-# cluster: cluster.yaml                  #   given now, they are ignored with a warning)
-# imu_select: [0, 1, 2, 3]
+imu: ../demo_out/sim/imu.csv             # IMU cluster log (raw counts); with cluster: the solve
+cluster: ../demo_out/sim/cluster.yaml    #   fuses it and ties the epochs with preintegrated IMU
+                                         #   factors (leave both out, or --no-imu: GNSS-only)
+imu_select: [0, 1, 2, 3]                 # IMU ids to fuse (default: all; [0] = one MPU6050;
+                                         #   --imu-select 0 overrides)
+# imu_noise: noise.yaml                  # the fused IMU's noise model (`slipguard fuse --noise`);
+                                         #   default: measured on the log's longest static stretch
 mode: batch                              # batch (the whole session as one problem); window: not yet
 window_s: 10                             # sliding-window length (window mode)
 systems: [G, E, C, J]                    # GPS, Galileo, BeiDou, QZSS (GLONASS is not differenced)
@@ -20,7 +25,7 @@ output_dir: ../demo_out/solve            # solution.pos, states.csv, residuals.c
 code_sigma_m: 0.3
 carrier_sigma_m: 0.003
 doppler_sigma_mps: 0.05
-# Motion between GNSS epochs without IMU: white-noise acceleration, spectral density (m^2/s^3).
+# Motion between GNSS epochs without IMU (GNSS-only): white-noise acceleration, spectral density (m^2/s^3).
 motion_q_horizontal: 1.0
 motion_q_vertical: 0.1
 # max_gap_s: 1.5                         # a signal missing longer starts a new ambiguity arc

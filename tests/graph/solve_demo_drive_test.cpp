@@ -1,5 +1,6 @@
 // The demo's own drive (data/sim_drive.yaml through `slipguard simulate`), solved with the
-// documented example config as tools/demo.sh does: the README's demo row.
+// documented example config as tools/demo.sh does: with the 4-IMU cluster, with IMU 0 alone and
+// GNSS-only, beside RTKLIB forward and combined with data/rtklib_rtk.conf. The README's demo rows.
 #include "solve_test_support.h"
 
 #include "slipguard/io/truth_file.h"
@@ -9,7 +10,27 @@
 namespace slipguard::test {
 namespace {
 
-TEST(SolveDemoDrive, FixesTheSimulatedDriveAtMillimetres) {
+struct DemoRun {
+  io::AccuracyScore score;
+  graph::SolveRunReport report;
+};
+
+DemoRun solveDemo(io::SolveConfig config, const std::string& out, const std::vector<io::TruthRecord>& truth,
+                  const std::string& name) {
+  config.outputDir = out;
+  WarningLog warnings;
+  warnings.setSink(nullptr);
+  DemoRun r;
+  r.report = graph::runSolve(config, warnings);
+  r.score = scoreAgainstTruth(solutionOf(config), truth);
+  std::cout << "demo drive, " << name << ": " << r.score.epochs << " epochs, fix " << 100.0 * r.score.fixRate
+            << " %, wrong " << 100.0 * r.score.wrongFixRate << " %, h rms " << r.score.horizontalRms * 1e3
+            << " mm, v rms " << r.score.verticalRms * 1e3 << " mm; " << r.report.fixedAmbiguities << " of "
+            << r.report.ddAmbiguities << " DD ambiguities fixed\n";
+  return r;
+}
+
+TEST(SolveDemoDrive, SmootherWithAndWithoutImuFixesWhereRtklibDoesNot) {
   const std::string dir = scratchDir();
   std::string log;
   ASSERT_EQ(runCommand(slipguardBinary() + " --quiet simulate " + sourceDir() + "/data/sim_drive.yaml -o " + dir +
@@ -20,21 +41,56 @@ TEST(SolveDemoDrive, FixesTheSimulatedDriveAtMillimetres) {
   std::filesystem::create_directories(dir + "/data");
   std::filesystem::copy_file(sourceDir() + "/data/solve_example.yaml", dir + "/data/solve_example.yaml");
   const io::SolveConfig config = io::readSolveConfig(dir + "/data/solve_example.yaml");
-  WarningLog warnings;
-  warnings.setSink(nullptr);
-  const graph::SolveRunReport report = graph::runSolve(config, warnings);
+  ASSERT_FALSE(config.imu.empty()) << "the example config is the demo's cluster run";
   const auto truth = io::readTruthCsv(dir + "/demo_out/sim/truth.csv");
-  const auto s = scoreAgainstTruth(solutionOf(config), truth);
-  std::cout << "demo drive: " << s.epochs << " epochs, fix " << 100.0 * s.fixRate << " %, h rms "
-            << s.horizontalRms * 1e3 << " mm, v rms " << s.verticalRms * 1e3 << " mm; " << report.fixedAmbiguities
-            << " of " << report.ddAmbiguities << " DD ambiguities fixed\n";
-  // Measured: 293 epochs, 100 %, 2.1 mm / 3.0 mm, 88 of 88.
-  EXPECT_EQ(s.epochs, 293u);
-  EXPECT_DOUBLE_EQ(s.fixRate, 1.0);
-  EXPECT_EQ(s.wrongFixRate, 0.0);
-  EXPECT_LT(s.horizontalRms, 0.0030);
-  EXPECT_LT(s.verticalRms, 0.0040);
-  EXPECT_GE(report.fixedAmbiguities, 85u);
+
+  const DemoRun cluster = solveDemo(config, dir + "/solve", truth, "4-IMU cluster");
+  io::SolveConfig single = config;
+  single.imuSelect = {0};  // --imu-select 0
+  const DemoRun one = solveDemo(single, dir + "/solve_imu0", truth, "IMU 0 alone");
+  io::SolveConfig gnssOnly = config;
+  gnssOnly.imu.clear(), gnssOnly.cluster.clear();  // --no-imu
+  const DemoRun gnss = solveDemo(gnssOnly, dir + "/solve_gnss", truth, "GNSS-only");
+
+  // Measured (the README's demo table): 289 epochs each (none in the 8 s tunnel and the two
+  // overpasses), every one fixed, no wrong fix; horizontal / vertical RMS cluster 2.5 / 2.5 mm,
+  // IMU 0 2.4 / 2.8 mm, GNSS-only 2.5 / 3.9 mm; 168 of 168 DD ambiguities fixed by the cluster run.
+  // The IMU changes the vertical only here: the GNSS-only smoother already fixes every epoch.
+  for (const DemoRun* r : {&cluster, &one, &gnss}) {
+    EXPECT_EQ(r->score.epochs, 289u);
+    EXPECT_DOUBLE_EQ(r->score.fixRate, 1.0);
+    EXPECT_EQ(r->score.wrongFixRate, 0.0);
+    EXPECT_LT(r->score.horizontalRms, 0.0030);
+  }
+  EXPECT_LT(cluster.score.verticalRms, 0.0030);
+  EXPECT_LT(one.score.verticalRms, 0.0034);
+  EXPECT_LT(gnss.score.verticalRms, 0.0045);
+  EXPECT_LT(cluster.score.verticalRms, 0.8 * gnss.score.verticalRms);  // measured ratio 0.63
+  EXPECT_GE(cluster.report.fixedAmbiguities, 160u);
+  EXPECT_GE(gnss.report.fixedAmbiguities, 160u);
+
+  // RTKLIB with the demo's own data/rtklib_rtk.conf (G+E+C) and its combined copy, as tools/demo.sh
+  // runs it. Measured: forward 62.3 % fixed, 2.2 % of those wrong; combined 84.4 %, 1.6 %.
+  if (!haveRnx2rtkp()) GTEST_SKIP() << "rnx2rtkp (Debian package rtklib) not installed: RTKLIB rows not checked";
+  std::string conf = readFile(sourceDir() + "/data/rtklib_rtk.conf");
+  writeFile(dir + "/rtklib_forward.conf", conf);
+  const auto soltype = conf.find("pos1-soltype       =forward");
+  ASSERT_NE(soltype, std::string::npos);
+  writeFile(dir + "/rtklib_combined.conf", conf.replace(soltype, 27, "pos1-soltype       =combined"));
+  const std::string files = " " + dir + "/demo_out/sim/rover.obs " + dir + "/demo_out/sim/base.obs " + dir +
+                            "/demo_out/sim/brdc.nav";
+  for (const auto& [name, measuredFix] : {std::pair<std::string, double>{"forward", 0.623}, {"combined", 0.844}}) {
+    ASSERT_EQ(runCommand("rnx2rtkp -k " + dir + "/rtklib_" + name + ".conf -o " + dir + "/rtklib_" + name + ".pos" + files,
+                         &log),
+              0)
+        << log;
+    const auto r = scoreAgainstTruth(io::readPosFile(dir + "/rtklib_" + name + ".pos"), truth);
+    std::cout << "demo drive, RTKLIB " << name << ": " << r.epochs << " epochs, fix " << 100.0 * r.fixRate
+              << " %, wrong " << 100.0 * r.wrongFixRate << " %, h rms " << r.horizontalRms << " m\n";
+    EXPECT_NEAR(r.fixRate, measuredFix, 0.03) << name;
+    EXPECT_GT(r.wrongFixRate, 0.005) << name;
+    EXPECT_GT(gnss.score.fixRate, r.fixRate + 0.1) << name;
+  }
 }
 
 }  // namespace

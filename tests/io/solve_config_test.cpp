@@ -12,7 +12,7 @@ namespace {
 
 std::string setup(const std::string& body) {
   const std::string dir = test::scratchDir();
-  for (const char* f : {"rover.obs", "base.obs", "brdc.nav"}) test::writeFile(dir + "/" + f, "x");
+  for (const char* f : {"rover.obs", "base.obs", "brdc.nav", "imu.csv", "cluster.yaml"}) test::writeFile(dir + "/" + f, "x");
   test::writeFile(dir + "/solve.yaml", body);
   return dir;
 }
@@ -90,7 +90,7 @@ TEST(SolveConfig, TheDocumentedExampleParses) {
   const std::string dir = test::scratchDir();
   std::filesystem::create_directories(dir + "/data");
   std::filesystem::create_directories(dir + "/demo_out/sim");
-  for (const char* f : {"rover.obs", "base.obs", "brdc.nav"}) test::writeFile(dir + "/demo_out/sim/" + f, "x");
+  for (const char* f : {"rover.obs", "base.obs", "brdc.nav", "imu.csv", "cluster.yaml"}) test::writeFile(dir + "/demo_out/sim/" + f, "x");
   std::filesystem::copy_file(test::sourceDir() + "/data/solve_example.yaml", dir + "/data/solve_example.yaml");
   const SolveConfig c = readSolveConfig(dir + "/data/solve_example.yaml");
   EXPECT_EQ(c.systems, "GECJ");
@@ -98,6 +98,10 @@ TEST(SolveConfig, TheDocumentedExampleParses) {
   EXPECT_EQ(c.maxIterations, 200);
   EXPECT_DOUBLE_EQ(c.maxFixedSigmaM, 0.05);
   EXPECT_EQ(std::filesystem::path(c.outputDir).filename(), "solve");
+  EXPECT_EQ(std::filesystem::path(c.imu).filename(), "imu.csv");  // the demo's cluster run
+  EXPECT_EQ(std::filesystem::path(c.cluster).filename(), "cluster.yaml");
+  EXPECT_EQ(c.imuSelect, (std::vector<int>{0, 1, 2, 3}));
+  EXPECT_TRUE(c.imuNoise.empty());  // measured on the log's static start
 }
 
 }  // namespace
