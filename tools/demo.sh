@@ -25,27 +25,45 @@ echo "== spp: simulated rover -> demo_out/sim_spp.pos"
 "$BIN" spp "$SIM/rover.obs" "$SIM/brdc.nav" -o "$OUT/sim_spp.pos" | sed 's/^/  /'
 echo "  vs truth: $("$BIN" evaluate --solution "$OUT/sim_spp.pos" --truth "$SIM/truth.csv")"
 
-# The yardstick: RTKLIB's kinematic RTK on the same files (data/rtklib_rtk.conf), scored the same way.
-if command -v rnx2rtkp >/dev/null; then
-  echo "== RTKLIB rnx2rtkp (kinematic L1+L2, continuous AR) -> demo_out/sim_rtklib.pos"
-  rnx2rtkp -k "$ROOT/data/rtklib_rtk.conf" -o "$OUT/sim_rtklib.pos" \
-    "$SIM/rover.obs" "$SIM/base.obs" "$SIM/brdc.nav" 2>/dev/null
-  echo "  vs truth: $("$BIN" evaluate --solution "$OUT/sim_rtklib.pos" --truth "$SIM/truth.csv")"
-fi
-
-# The factor-graph smoother (GNSS-only for now) on the same files, beside RTKLIB forward and combined.
-echo "== solve: batch factor-graph smoother (data/solve_example.yaml) -> demo_out/solve"
-"$BIN" solve "$ROOT/data/solve_example.yaml" --plots | sed 's/^/  /'
-echo "  vs truth: $("$BIN" evaluate --solution "$OUT/solve/solution.pos" --truth "$SIM/truth.csv")"
+# The main job: the same drive solved by the factor-graph smoother with the fused 4-IMU cluster
+# (data/solve_example.yaml), with IMU 0 alone and GNSS-only, beside RTKLIB forward and combined
+# (data/rtklib_rtk.conf: kinematic L1+L2, G+E+C as the smoother), each timed and scored against the
+# simulator's truth with `slipguard evaluate`, in one table (tools/demo_table.py).
+RUNS="$OUT/runs.tsv"
+: > "$RUNS"
+# run LABEL SOLUTION.pos COMMAND...: runs COMMAND (its output indented), appends LABEL, its wall
+# time and the evaluate JSON of SOLUTION.pos to runs.tsv.
+run() {
+  local label="$1" pos="$2" t0 t1
+  shift 2
+  t0=$EPOCHREALTIME
+  "$@" | sed 's/^/  /'
+  t1=$EPOCHREALTIME
+  printf '%s\t%s\t%s\n' "$label" "$(awk -v a="$t0" -v b="$t1" 'BEGIN { print b - a }')" \
+    "$("$BIN" evaluate --solution "$pos" --truth "$SIM/truth.csv")" >> "$RUNS"
+}
+echo "== solve: factor-graph smoother, 4 x MPU6050 fused (data/solve_example.yaml) -> demo_out/solve"
+run "slipguard solve, 4-IMU cluster" "$OUT/solve/solution.pos" "$BIN" solve "$ROOT/data/solve_example.yaml" --plots
 /usr/bin/python3 "$ROOT/tools/plot_solution.py" "$OUT/solve" --truth "$SIM/truth.csv" -o "$OUT/solve/solution_vs_truth.png" &&
   echo "  wrote $OUT/solve/solution_vs_truth.png (error vs truth, residuals, ambiguities)"
+echo "== solve: IMU 0 alone (--imu-select 0) -> demo_out/solve_imu0"
+run "slipguard solve, IMU 0 alone" "$OUT/solve_imu0/solution.pos" \
+  "$BIN" solve "$ROOT/data/solve_example.yaml" --imu-select 0 --out "$OUT/solve_imu0"
+echo "== solve: GNSS-only (--no-imu) -> demo_out/solve_gnss"
+run "slipguard solve, GNSS-only" "$OUT/solve_gnss/solution.pos" \
+  "$BIN" solve "$ROOT/data/solve_example.yaml" --no-imu --out "$OUT/solve_gnss"
 if command -v rnx2rtkp >/dev/null; then
+  echo "== RTKLIB rnx2rtkp, forward and combined (forward + backward) -> demo_out/sim_rtklib*.pos"
   sed 's/^pos1-soltype .*/pos1-soltype       =combined/' "$ROOT/data/rtklib_rtk.conf" > "$OUT/rtklib_combined.conf"
-  rnx2rtkp -k "$OUT/rtklib_combined.conf" -o "$OUT/sim_rtklib_combined.pos" \
-    "$SIM/rover.obs" "$SIM/base.obs" "$SIM/brdc.nav" 2>/dev/null
-  echo "  RTKLIB combined (forward + backward) vs truth: $("$BIN" evaluate --solution "$OUT/sim_rtklib_combined.pos" --truth "$SIM/truth.csv")"
+  for soltype in forward combined; do
+    conf="$ROOT/data/rtklib_rtk.conf" pos="$OUT/sim_rtklib.pos"
+    [ "$soltype" = combined ] && conf="$OUT/rtklib_combined.conf" pos="$OUT/sim_rtklib_combined.pos"
+    run "RTKLIB rnx2rtkp, $soltype" "$pos" \
+      rnx2rtkp -k "$conf" -o "$pos" "$SIM/rover.obs" "$SIM/base.obs" "$SIM/brdc.nav" 2>/dev/null
+  done
+else
+  echo "== RTKLIB: rnx2rtkp not installed (Debian package rtklib): its rows are left out"
 fi
-
 # The IMU array: fuse the four simulated MPU6050 into one virtual IMU, and IMU 0 alone; both noise
 # models come from the Allan analysis of the same static first 28 s (too short to reach the Allan
 # minimum, so bias instability is an upper bound for both); then compare them with a mid-grade IMU.
@@ -72,4 +90,6 @@ if [ -d "$NAGOYA" ]; then
   "$BIN" solve "$OUT/nagoya_solve/solve.yaml" | sed 's/^/  /'
   echo "  vs surveyed truth: $("$BIN" evaluate --solution "$OUT/nagoya_solve/solution.pos" --truth-llh 35.13469901 136.97757549 104.8626)"
 fi
-echo "== done: outputs in demo_out/ (smoother diagnostics plot: demo_out/solve/solution.png)"
+echo "== the simulated drive, five ways: each run scored against demo_out/sim/truth.csv (also demo_out/demo_table.md)"
+/usr/bin/python3 "$ROOT/tools/demo_table.py" "$RUNS" -o "$OUT/demo_table.md" | sed 's/^/  /'
+echo "== done: outputs in demo_out/ (cluster run vs truth: demo_out/solve/solution_vs_truth.png)"
