@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# Installs what is missing, builds slipguard and runs its main job on bundled data, printing a
-# short summary. Outputs go to demo_out/.
+# Installs what is missing, builds slipguard and runs its main job on bundled data: a simulated
+# drive solved with the IMU cluster, one IMU and GNSS-only beside RTKLIB, ending with one table of
+# the five runs. Outputs go to demo_out/.
 set -euo pipefail
 ROOT="$(cd "$(dirname "$0")/.." && pwd)"
 "$ROOT/tools/install-deps.sh"
@@ -90,7 +91,7 @@ if [ -d "$NAGOYA" ]; then
   "$BIN" solve "$OUT/nagoya_solve/solve.yaml" | sed 's/^/  /'
   echo "  vs surveyed truth: $("$BIN" evaluate --solution "$OUT/nagoya_solve/solution.pos" --truth-llh 35.13469901 136.97757549 104.8626)"
 fi
-echo "== the simulated drive, five ways: each run scored against demo_out/sim/truth.csv (also demo_out/demo_table.md)"
+echo "== the simulated drive, $(wc -l < "$RUNS") ways: each run scored against demo_out/sim/truth.csv (also demo_out/demo_table.md)"
 /usr/bin/python3 "$ROOT/tools/demo_table.py" "$RUNS" -o "$OUT/demo_table.md" | sed 's/^/  /'
 echo "  fix % of the epochs each run wrote (none in the tunnel or under the overpasses); a wrong fix is > 10 cm from the truth;"
 echo "  seconds: wall time of each command (the cluster run's includes drawing its solution.png)"
