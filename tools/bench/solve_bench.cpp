@@ -94,7 +94,7 @@ void writeRtklibConfig(const fs::path& path, const std::map<std::string, std::st
   std::string text = readText(fs::path(SLIPGUARD_SOURCE_DIR) / "data" / "rtklib_rtk.conf");
   if (text.empty())
     text = "pos1-posmode=kinematic\npos1-frequency=l1+2\npos1-soltype=forward\npos1-elmask=15\npos1-ionoopt=brdc\n"
-           "pos1-tropopt=saas\npos1-sateph=brdc\npos1-navsys=13\npos2-armode=continuous\npos2-arthres=3\n"
+           "pos1-tropopt=saas\npos1-sateph=brdc\npos1-navsys=41\npos2-armode=continuous\npos2-arthres=3\n"
            "out-solformat=llh\nant2-postype=rinexhead\n";
   std::ofstream f(path);
   std::istringstream in(text);
