@@ -7,6 +7,8 @@ Prints an aligned text table; -o also writes it as a Markdown table.
 fix % and wrong-fix % are of the epochs the run output (a run that writes no epoch in the
 tunnel is scored on fewer epochs: the epochs column says so); a wrong fix is a fixed epoch more
 than evaluate's threshold from the truth; H / V RMS over every epoch output, fixed or not.
+"in GNSS gaps": the IMU runs' IMU-only states in the tunnel and under the overpasses (Q 7, scored
+apart by evaluate): how many, and their horizontal RMS.
 """
 import argparse
 import json
@@ -17,12 +19,17 @@ def length(m):
     return f"{m * 1e3:.1f} mm" if m < 0.1 else f"{m:.2f} m"
 
 
+def gaps(s):
+    n = s.get("imu_bridged_epochs", 0)
+    return f"{n}, H RMS {length(s['imu_bridged_h_rms_m'])}" if n else "none"
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("runs")
     parser.add_argument("-o", "--markdown")
     args = parser.parse_args()
-    header = ["run", "epochs", "fix %", "wrong-fix %", "H RMS", "V RMS", "seconds"]
+    header = ["run", "epochs", "fix %", "wrong-fix %", "H RMS", "V RMS", "in GNSS gaps", "seconds"]
     rows = []
     with open(args.runs) as f:
         for line in f:
@@ -31,7 +38,7 @@ def main():
             label, seconds, score = line.rstrip("\n").split("\t", 2)
             s = json.loads(score)
             rows.append([label, str(s["epochs"]), f"{100 * s['fix_rate']:.1f}", f"{100 * s['wrong_fix_rate']:.1f}",
-                         length(s["h_rms_m"]), length(s["v_rms_m"]), f"{float(seconds):.1f}"])
+                         length(s["h_rms_m"]), length(s["v_rms_m"]), gaps(s), f"{float(seconds):.1f}"])
     widths = [max(len(r[i]) for r in [header] + rows) for i in range(len(header))]
 
     def text(r):
