@@ -34,6 +34,7 @@ struct RunResult {
   bool timedOut = false;
   int exitCode = -1;
   double wallSeconds = 0;
+  double cpuSeconds = 0;  // user + system time of the child and its threads (wait4 rusage)
   double maxRssMb = 0;  // this child's peak resident set (wait4 rusage ru_maxrss, KiB on Linux)
   std::string log;      // stdout + stderr file
 };
@@ -76,6 +77,7 @@ inline RunResult runChild(const std::vector<std::string>& args, const std::strin
   }
   r.wallSeconds = std::chrono::duration<double>(Clock::now() - start).count();
   r.maxRssMb = usage.ru_maxrss / 1024.0;
+  r.cpuSeconds = usage.ru_utime.tv_sec + usage.ru_stime.tv_sec + 1e-6 * (usage.ru_utime.tv_usec + usage.ru_stime.tv_usec);
   r.exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   r.ok = !r.timedOut && WIFEXITED(status) && r.exitCode == 0;
   return r;
@@ -113,17 +115,18 @@ inline double median(std::vector<double> v) {
 }
 
 /// Median over `repeats` runs; NaN if any run failed. Memory: the largest peak of the runs.
+/// cpuSeconds: the median CPU time (less sensitive than wall time to other jobs on the machine).
 struct Timed {
   bool ok = false;
   bool timedOut = false;  // then `seconds` is the timeout: a lower bound
-  double seconds = 0, minSeconds = 0, maxSeconds = 0, maxRssMb = 0;
+  double seconds = 0, minSeconds = 0, maxSeconds = 0, maxRssMb = 0, cpuSeconds = 0;
   int runs = 0;
   std::string error;
 };
 
 inline Timed timeRuns(int repeats, const std::function<RunResult(int)>& once) {
   Timed t;
-  std::vector<double> s;
+  std::vector<double> s, cpu;
   for (int i = 0; i < repeats; ++i) {
     const RunResult r = once(i);
     if (!r.ok) {
@@ -134,14 +137,63 @@ inline Timed timeRuns(int repeats, const std::function<RunResult(int)>& once) {
       return t;
     }
     s.push_back(r.wallSeconds);
+    cpu.push_back(r.cpuSeconds);
     t.maxRssMb = std::max(t.maxRssMb, r.maxRssMb);
   }
   t.ok = true;
   t.runs = repeats;
   t.seconds = median(s);
+  t.cpuSeconds = median(cpu);
   t.minSeconds = *std::min_element(s.begin(), s.end());
   t.maxSeconds = *std::max_element(s.begin(), s.end());
   return t;
+}
+
+/// Several measurements repeated in turn (job 0, 1, ..., then again), so that a change in the
+/// machine's load during the bench falls on all of them alike and their ratios stay fair. A job
+/// that fails is reported as timeRuns does and not run again.
+inline std::vector<Timed> timeInterleaved(int repeats, const std::vector<std::function<RunResult(int)>>& jobs) {
+  std::vector<Timed> out(jobs.size());
+  std::vector<std::vector<double>> seconds(jobs.size()), cpu(jobs.size());
+  std::vector<bool> failed(jobs.size(), false);
+  for (int i = 0; i < repeats; ++i)
+    for (std::size_t j = 0; j < jobs.size(); ++j) {
+      if (failed[j]) continue;
+      const RunResult r = jobs[j](i);
+      Timed& t = out[j];
+      if (!r.ok) {
+        failed[j] = true;
+        t.error = r.timedOut ? "timed out" : "exit code " + std::to_string(r.exitCode) + ", log " + r.log;
+        t.timedOut = r.timedOut;
+        if (r.timedOut) t.seconds = r.wallSeconds, t.maxRssMb = r.maxRssMb;
+        if (!r.timedOut) std::fprintf(stderr, "solve_bench: failed (%s); end of the log:\n%s\n", t.error.c_str(), tail(r.log).c_str());
+        continue;
+      }
+      seconds[j].push_back(r.wallSeconds);
+      cpu[j].push_back(r.cpuSeconds);
+      t.maxRssMb = std::max(t.maxRssMb, r.maxRssMb);
+    }
+  for (std::size_t j = 0; j < jobs.size(); ++j) {
+    if (failed[j] || seconds[j].empty()) continue;
+    Timed& t = out[j];
+    t.ok = true;
+    t.runs = static_cast<int>(seconds[j].size());
+    t.seconds = median(seconds[j]);
+    t.cpuSeconds = median(cpu[j]);
+    t.minSeconds = *std::min_element(seconds[j].begin(), seconds[j].end());
+    t.maxSeconds = *std::max_element(seconds[j].begin(), seconds[j].end());
+  }
+  return out;
+}
+
+/// The string after "key": in a JSON text (the first occurrence), or "".
+inline std::string jsonString(const std::string& json, const std::string& key) {
+  const auto at = json.find("\"" + key + "\":");
+  if (at == std::string::npos) return "";
+  const auto open = json.find('"', at + key.size() + 3);
+  if (open == std::string::npos) return "";
+  const auto close = json.find('"', open + 1);
+  return close == std::string::npos ? "" : json.substr(open + 1, close - open - 1);
 }
 
 inline std::string fmt(double v, const char* f = "%.2f") {

@@ -1,9 +1,14 @@
 // `slipguard solve` (batch smoother) speed and memory next to RTKLIB, in one run, on the same files:
 //   1. slipguard solve on ../shared/data/nagoya_static (G,E,C,J, 2 frequencies, surveyed base LLH)
-//      and ../shared/data/sim_drive_a (G,E,C, base from the header): median of --repeats runs;
+//      and ../shared/data/sim_drive_a (G,E,C, base from the header) three times over: GNSS-only,
+//      with the 4-IMU cluster fused (imu.csv, cluster.yaml) and with IMU 0 alone (imu_select: [0]);
+//      median of --repeats runs, fix rate, and summary.json's timings and solver stages (where the
+//      time goes);
 //   2. rnx2rtkp on the same files, forward and combined (forward+backward), with data/rtklib_rtk.conf
-//      (kinematic, L1+L2, 15 deg, brdc iono, Saastamoinen) and the same systems and base position,
-//      median of --repeats runs; ratios slipguard / rnx2rtkp (target: <= 1 against combined);
+//      (kinematic, L1+L2, 15 deg, brdc iono, Saastamoinen) and the same systems (pos1-navsys from
+//      them: 41 = G+E+C on sim_drive_a) and base position, median of --repeats runs, fix rates;
+//      ratios slipguard / rnx2rtkp (target: <= 1 against combined). The runs of one data set are
+//      interleaved (solve, solve, ..., forward, combined, then again) so a load change hits all;
 //   3. peak memory (ru_maxrss of each child, from wait4) of both;
 //   4. scaling: data/sim_drive.yaml stretched to 10, 30 and 60 min (the drive's segments, outages,
 //      listed slips and random-slip window repeated every 300 s), simulated with `slipguard simulate`,
@@ -57,6 +62,14 @@ using namespace slipguard::bench;
 // ---------------------------------------------------------------------------------------------
 // Configurations
 
+/// One way of solving a data set's files: GNSS-only, or with the IMU log fused (all IMUs of the
+/// cluster, or those of imu_select).
+struct Variant {
+  std::string suffix;  // appended to the data set's name in the table ("" = GNSS-only)
+  fs::path imu, cluster;
+  std::vector<int> imuSelect;  // empty: every IMU of the cluster
+};
+
 struct Dataset {
   std::string name;
   fs::path rover, base;
@@ -64,6 +77,7 @@ struct Dataset {
   std::string systems;                 // letters, e.g. "GECJ"
   std::optional<std::string> baseLlh;  // "lat lon h" (deg, deg, m ellipsoidal); none: base header
   int frequencies = 2;
+  std::vector<Variant> variants{Variant{}};  // each solved beside the same RTKLIB runs
 };
 
 int rtklibNavsys(const std::string& systems) {
@@ -72,12 +86,20 @@ int rtklibNavsys(const std::string& systems) {
   return n;
 }
 
-void writeSolveConfig(const Dataset& d, const fs::path& yaml, const fs::path& outDir) {
+void writeSolveConfig(const Dataset& d, const Variant& v, const fs::path& yaml, const fs::path& outDir) {
   std::ofstream f(yaml);
   f << "# written by solve_bench\n";
   f << "rover: " << d.rover.string() << "\nbase: " << d.base.string() << "\nnav: [";
   for (std::size_t i = 0; i < d.nav.size(); ++i) f << (i ? ", " : "") << d.nav[i].string();
   f << "]\n";
+  if (!v.imu.empty()) {
+    f << "imu: " << v.imu.string() << "\ncluster: " << v.cluster.string() << "\n";
+    if (!v.imuSelect.empty()) {
+      f << "imu_select: [";
+      for (std::size_t i = 0; i < v.imuSelect.size(); ++i) f << (i ? ", " : "") << v.imuSelect[i];
+      f << "]\n";
+    }
+  }
   if (d.baseLlh) {
     std::istringstream in(*d.baseLlh);
     std::string a, b, c;
@@ -150,14 +172,59 @@ double posFixRate(const fs::path& pos) {
 // ---------------------------------------------------------------------------------------------
 // Results
 
+struct Stage {
+  std::string name;
+  int iterations = 0;
+  double seconds = 0;
+};
+
 struct Row {
   std::string name;
   std::size_t epochs = 0;
-  double slipguardFix = -1, rtkFix = -1;
+  double slipguardFix = -1, rtkFix = -1, rtkForwardFix = -1;
   Timed sg, rtkForward, rtkCombined;
   std::optional<double> sgInternal;  // summary.json timings.total_s (last run)
+  // summary.json of the last run: timings (read_s, build_s, solve_s, fixing_s, covariance_s,
+  // total_s), the solver stages, and for an IMU solve the IMUs fused and the re-integrations.
+  std::vector<std::pair<std::string, double>> timings;
+  std::vector<Stage> stages;
+  std::string imusFused;
+  int repreintegrated = -1;
   std::string note;
 };
+
+/// The timings, solver stages and IMU block of a summary.json into `row`.
+void readSummary(const std::string& summary, Row& row) {
+  const auto timings = summary.find("\"timings\"");
+  if (timings != std::string::npos) {
+    const std::string t = summary.substr(timings, summary.find('}', timings) - timings);
+    row.sgInternal = jsonNumber(t, "total_s");
+    row.timings.clear();
+    for (const char* key : {"read_s", "build_s", "solve_s", "fixing_s", "covariance_s", "total_s"})
+      if (auto v = jsonNumber(t, key)) row.timings.emplace_back(key, *v);
+  }
+  if (auto e = jsonNumber(summary, "epochs")) row.epochs = static_cast<std::size_t>(*e);
+  if (auto f = jsonNumber(summary, "fix_rate")) row.slipguardFix = *f;
+  row.stages.clear();
+  const auto solver = summary.find("\"solver\"");
+  if (solver != std::string::npos) {
+    const std::string list = summary.substr(solver, summary.find(']', solver) - solver);
+    for (std::size_t at = list.find('{'); at != std::string::npos; at = list.find('{', at + 1)) {
+      const std::string one = list.substr(at, list.find('}', at) - at);
+      Stage st;
+      st.name = jsonString(one, "stage");
+      st.iterations = static_cast<int>(jsonNumber(one, "iterations").value_or(0));
+      st.seconds = jsonNumber(one, "seconds").value_or(0);
+      row.stages.push_back(st);
+    }
+  }
+  const auto imu = summary.find("\"imu\"");
+  if (imu != std::string::npos) {
+    const std::string block = summary.substr(imu);
+    row.imusFused = jsonString(block, "imus_fused");
+    row.repreintegrated = static_cast<int>(jsonNumber(block, "repreintegrated").value_or(-1));
+  }
+}
 
 std::vector<std::pair<std::string, std::string>> results;  // RESULT lines, in order
 void result(const std::string& name, double v, const char* fmt = "%.4g") {
@@ -175,47 +242,77 @@ struct Context {
   fs::path work;
 };
 
-Row benchDataset(const Context& c, const Dataset& d, int repeats, bool withForward, double solveTimeout) {
-  Row row;
-  row.name = d.name;
+/// Every variant of `d` solved by slipguard, and rnx2rtkp forward (if `withForward`) and combined on
+/// the same files, the runs interleaved (variant 1, 2, ..., forward, combined; then again) so that
+/// the ratios of one data set compare runs made under the same load. One row per variant, each
+/// with the same RTKLIB timings.
+std::vector<Row> benchDataset(const Context& c, const Dataset& d, int repeats, bool withForward, double solveTimeout) {
   const fs::path dir = c.work / d.name;
   fs::create_directories(dir);
-  const fs::path yaml = dir / "solve.yaml", out = dir / "slipguard_out";
-  writeSolveConfig(d, yaml, out);
-  fs::remove_all(out);  // no stale summary.json from an earlier run
-  std::printf("  %s: slipguard solve x%d ...\n", d.name.c_str(), repeats);
-  std::fflush(stdout);
-  row.sg = timeRuns(repeats, [&](int) {
-    return runChild({c.slipguard, "solve", yaml.string()}, (dir / "slipguard.log").string(), solveTimeout);
-  });
-  if (row.sg.ok) {
-    const std::string summary = readText(out / "summary.json");
-    const auto timings = summary.find("\"timings\"");
-    if (timings != std::string::npos) row.sgInternal = jsonNumber(summary.substr(timings), "total_s");
-    if (auto e = jsonNumber(summary, "epochs")) row.epochs = static_cast<std::size_t>(*e);
-    if (auto f = jsonNumber(summary, "fix_rate")) row.slipguardFix = *f;
-    std::printf("    -> %.2f s (min %.2f, max %.2f; summary.json total_s %.2f), %zu epochs, peak %.1f MB\n", row.sg.seconds,
-                row.sg.minSeconds, row.sg.maxSeconds, row.sgInternal.value_or(0), row.epochs, row.sg.maxRssMb);
-  } else {
-    std::printf("    -> %s%s\n", row.sg.error.c_str(), row.sg.timedOut ? (" after " + fmt(row.sg.seconds, "%.0f") + " s").c_str() : "");
+  std::vector<Row> rows(d.variants.size());
+  std::vector<std::function<RunResult(int)>> jobs;
+  std::vector<fs::path> outs;
+  for (std::size_t i = 0; i < d.variants.size(); ++i) {
+    const Variant& v = d.variants[i];
+    rows[i].name = d.name + v.suffix;
+    const std::string tag = v.suffix.empty() ? "gnss" : v.suffix.substr(1);
+    const fs::path yaml = dir / ("solve_" + tag + ".yaml"), out = dir / ("slipguard_out_" + tag);
+    writeSolveConfig(d, v, yaml, out);
+    fs::remove_all(out);  // no stale summary.json from an earlier run
+    outs.push_back(out);
+    const std::string log = (dir / ("slipguard_" + tag + ".log")).string();
+    jobs.push_back([&c, yaml, log, solveTimeout](int) { return runChild({c.slipguard, "solve", yaml.string()}, log, solveTimeout); });
   }
-  if (!c.haveRtklib) return row;
-  for (const char* soltypeName : {"forward", "combined"}) {
-    const std::string soltype = soltypeName;
-    if (soltype == "forward" && !withForward) continue;
+  std::vector<std::string> soltypes;
+  if (c.haveRtklib) {
+    if (withForward) soltypes.push_back("forward");
+    soltypes.push_back("combined");
+  }
+  for (const std::string& soltype : soltypes) {
     const fs::path conf = dir / ("rtklib_" + soltype + ".conf"), pos = dir / ("rtklib_" + soltype + ".pos");
     writeRtklibConfig(conf, rtklibOverrides(d, soltype));
     std::vector<std::string> args{"rnx2rtkp", "-k", conf.string(), "-o", pos.string(), d.rover.string(), d.base.string()};
     for (const auto& n : d.nav) args.push_back(n.string());
-    std::printf("  %s: rnx2rtkp %s x%d ...\n", d.name.c_str(), soltype.c_str(), repeats);
-    std::fflush(stdout);
-    const Timed t = timeRuns(repeats, [&](int) { return runChild(args, (dir / ("rtklib_" + soltype + ".log")).string(), c.timeout); });
-    (soltype == "forward" ? row.rtkForward : row.rtkCombined) = t;
-    if (t.ok) std::printf("    -> %.2f s (min %.2f, max %.2f), peak %.1f MB\n", t.seconds, t.minSeconds, t.maxSeconds, t.maxRssMb);
-    else std::printf("    -> %s\n", t.error.c_str());
-    if (t.ok && soltype == "combined") row.rtkFix = posFixRate(pos);
+    const std::string log = (dir / ("rtklib_" + soltype + ".log")).string();
+    const double timeout = c.timeout;
+    jobs.push_back([args, log, timeout](int) { return runChild(args, log, timeout); });
   }
-  return row;
+  std::printf("  %s: %zu slipguard solve(s)%s, interleaved x%d ...\n", d.name.c_str(), d.variants.size(),
+              soltypes.empty() ? "" : soltypes.size() == 2 ? " + rnx2rtkp forward and combined" : " + rnx2rtkp combined",
+              repeats);
+  std::fflush(stdout);
+  const std::vector<Timed> timed = timeInterleaved(repeats, jobs);
+
+  Timed forward, combined;
+  double forwardFix = -1, combinedFix = -1;
+  for (std::size_t s = 0; s < soltypes.size(); ++s) {
+    const Timed& t = timed[d.variants.size() + s];
+    const fs::path pos = dir / ("rtklib_" + soltypes[s] + ".pos");
+    std::printf("    rnx2rtkp %-8s -> ", soltypes[s].c_str());
+    if (t.ok) std::printf("%.2f s (min %.2f, max %.2f; CPU %.2f s), peak %.1f MB, fixed %.1f %%\n", t.seconds, t.minSeconds,
+                          t.maxSeconds, t.cpuSeconds, t.maxRssMb, 100 * posFixRate(pos));
+    else std::printf("%s\n", t.error.c_str());
+    (soltypes[s] == "forward" ? forward : combined) = t;
+    if (t.ok) (soltypes[s] == "forward" ? forwardFix : combinedFix) = posFixRate(pos);
+  }
+  for (std::size_t i = 0; i < d.variants.size(); ++i) {
+    Row& row = rows[i];
+    row.sg = timed[i];
+    row.rtkForward = forward;
+    row.rtkCombined = combined;
+    row.rtkForwardFix = forwardFix;
+    row.rtkFix = combinedFix;
+    std::printf("    %-20s -> ", row.name.c_str());
+    if (row.sg.ok) {
+      readSummary(readText(outs[i] / "summary.json"), row);
+      std::printf("%.2f s (min %.2f, max %.2f; CPU %.2f s; summary.json total_s %.2f), %zu epochs, fixed %.1f %%, peak %.1f MB\n",
+                  row.sg.seconds, row.sg.minSeconds, row.sg.maxSeconds, row.sg.cpuSeconds, row.sgInternal.value_or(0), row.epochs,
+                  100 * row.slipguardFix, row.sg.maxRssMb);
+    } else {
+      std::printf("%s%s\n", row.sg.error.c_str(), row.sg.timedOut ? (" after " + fmt(row.sg.seconds, "%.0f") + " s").c_str() : "");
+    }
+  }
+  return rows;
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -349,7 +446,14 @@ int main(int argc, char** argv) {
     s.rover = e / "rover.obs";
     s.base = e / "base.obs";
     s.nav = {e / "brdc.nav"};
-    s.systems = "GEC";
+    s.systems = "GEC";  // rnx2rtkp: pos1-navsys = 1 + 8 + 32 = 41 (data/rtklib_rtk.conf's 13 has no BeiDou)
+    // GNSS-only, the 4-IMU cluster fused, IMU 0 alone: the same files, beside the same RTKLIB runs.
+    if (fs::exists(e / "imu.csv") && fs::exists(e / "cluster.yaml")) {
+      s.variants.push_back(Variant{"+4imu", e / "imu.csv", e / "cluster.yaml", {}});
+      s.variants.push_back(Variant{"+imu0", e / "imu.csv", e / "cluster.yaml", {0}});
+    } else {
+      std::printf("  SKIP sim_drive_a IMU rows: %s has no imu.csv / cluster.yaml\n", e.string().c_str());
+    }
     datasets.push_back(s);
   }
   for (const auto& d : datasets) {
@@ -363,7 +467,7 @@ int main(int argc, char** argv) {
       rows.push_back(r);
       continue;
     }
-    rows.push_back(benchDataset(c, d, c.repeats, true, c.timeout));
+    for (auto& r : benchDataset(c, d, c.repeats, true, c.timeout)) rows.push_back(std::move(r));
   }
 
   // Scaling on simulated drives.
@@ -410,18 +514,19 @@ int main(int argc, char** argv) {
       d.base = simDir / "base.obs";
       d.nav = {simDir / "brdc.nav"};
       d.systems = "GEC";
-      s.row = benchDataset(c, d, 1, false, c.scaleTimeout);
+      s.row = benchDataset(c, d, 1, false, c.scaleTimeout).front();
       scale.push_back(s);
     }
 
   // ---- the table
   const bool rt = c.haveRtklib;
-  std::printf("\n%-14s %6s | %9s %9s %7s %6s | %8s %8s %7s %6s | %8s %8s\n", "dataset", "epochs", "sg_s", "sg_int_s",
-              "sg_MB", "sg_fix", "rtk_fwd", "rtk_comb", "rtk_MB", "rtkfix", "sg/fwd", "sg/comb");
-  std::printf("%s\n", std::string(120, '-').c_str());
+  std::printf("\n%-18s %6s | %7s %7s %8s %7s %6s | %7s %8s %7s %7s %7s | %6s %7s %8s\n", "dataset", "epochs", "sg_s",
+              "sg_cpu", "sg_int_s", "sg_MB", "sg_fix", "rtk_fwd", "rtk_comb", "rtk_MB", "fwd_fix", "cmb_fix", "sg/fwd", "sg/comb",
+              "cpu/comb");
+  std::printf("%s\n", std::string(140, '-').c_str());
   auto printRow = [&](const Row& r) {
     if (!r.note.empty()) {
-      std::printf("%-14s %s\n", r.name.c_str(), r.note.c_str());
+      std::printf("%-18s %s\n", r.name.c_str(), r.note.c_str());
       return;
     }
     const double rtkMb = std::max(r.rtkForward.maxRssMb, r.rtkCombined.maxRssMb);
@@ -429,15 +534,17 @@ int main(int argc, char** argv) {
       if (!rtk.ok || !(r.sg.ok || r.sg.timedOut)) return "-";
       return (r.sg.timedOut ? ">" : "") + fmt(r.sg.seconds / rtk.seconds);
     };
-    std::printf("%-14s %6s | %9s %9s %7s %6s | %8s %8s %7s %6s | %8s %8s\n", r.name.c_str(),
-                r.epochs ? std::to_string(r.epochs).c_str() : "-",
-                fmtTimed(r.sg, true).c_str(), r.sgInternal ? fmt(*r.sgInternal).c_str() : "-",
+    std::printf("%-18s %6s | %7s %7s %8s %7s %6s | %7s %8s %7s %7s %7s | %6s %7s %8s\n", r.name.c_str(),
+                r.epochs ? std::to_string(r.epochs).c_str() : "-", fmtTimed(r.sg, true).c_str(),
+                r.sg.ok ? fmt(r.sg.cpuSeconds).c_str() : "-", r.sgInternal ? fmt(*r.sgInternal).c_str() : "-",
                 r.sg.ok ? fmt(r.sg.maxRssMb, "%.1f").c_str() : "-",
-                r.slipguardFix >= 0 ? fmt(100 * r.slipguardFix, "%.0f%%").c_str() : "-",
+                r.slipguardFix >= 0 ? fmt(100 * r.slipguardFix, "%.1f%%").c_str() : "-",
                 fmtTimed(r.rtkForward, rt && r.rtkForward.runs).c_str(), fmtTimed(r.rtkCombined, rt).c_str(),
                 rt && r.rtkCombined.ok ? fmt(rtkMb, "%.1f").c_str() : "-",
-                r.rtkFix >= 0 ? fmt(100 * r.rtkFix, "%.0f%%").c_str() : "-",
-                ratio(r.rtkForward).c_str(), ratio(r.rtkCombined).c_str());
+                r.rtkForwardFix >= 0 ? fmt(100 * r.rtkForwardFix, "%.1f%%").c_str() : "-",
+                r.rtkFix >= 0 ? fmt(100 * r.rtkFix, "%.1f%%").c_str() : "-",
+                ratio(r.rtkForward).c_str(), ratio(r.rtkCombined).c_str(),
+                r.sg.ok && r.rtkCombined.ok ? fmt(r.sg.cpuSeconds / r.rtkCombined.cpuSeconds).c_str() : "-");
     const std::string p = r.name + ".";
     if (r.sg.timedOut) {
       result(p + "slipguard_killed_after_s", r.sg.seconds, "%.0f");
@@ -446,6 +553,7 @@ int main(int argc, char** argv) {
     if (r.sg.ok) {
       result(p + "epochs", static_cast<double>(r.epochs), "%.0f");
       result(p + "slipguard_s", r.sg.seconds);
+      result(p + "slipguard_cpu_s", r.sg.cpuSeconds);
       result(p + "slipguard_min_s", r.sg.minSeconds);
       result(p + "slipguard_max_s", r.sg.maxSeconds);
       if (r.sgInternal) result(p + "slipguard_internal_total_s", *r.sgInternal);
@@ -453,21 +561,51 @@ int main(int argc, char** argv) {
       if (r.epochs) result(p + "slipguard_ms_per_epoch", 1000 * r.sg.seconds / r.epochs);
       if (r.epochs) result(p + "slipguard_epochs_per_s", r.epochs / r.sg.seconds);
       if (r.slipguardFix >= 0) result(p + "slipguard_fix_rate", r.slipguardFix);
+      for (const auto& [key, v] : r.timings) result(p + "slipguard_timing_" + key, v);
+      for (const auto& st : r.stages) {
+        result(p + "slipguard_stage_" + st.name + "_s", st.seconds);
+        result(p + "slipguard_stage_" + st.name + "_iterations", st.iterations, "%.0f");
+      }
+      if (r.repreintegrated >= 0) result(p + "slipguard_imu_repreintegrated", r.repreintegrated, "%.0f");
     }
     if (r.rtkForward.ok) {
       result(p + "rtklib_forward_s", r.rtkForward.seconds);
+      result(p + "rtklib_forward_cpu_s", r.rtkForward.cpuSeconds);
+      if (r.rtkForwardFix >= 0) result(p + "rtklib_forward_fix_rate", r.rtkForwardFix);
       result(p + "rtklib_forward_maxrss_mb", r.rtkForward.maxRssMb, "%.1f");
       if (r.sg.ok) result(p + "ratio_slipguard_over_rtklib_forward", r.sg.seconds / r.rtkForward.seconds);
+      if (r.sg.ok) result(p + "cpu_ratio_slipguard_over_rtklib_forward", r.sg.cpuSeconds / r.rtkForward.cpuSeconds);
     }
     if (r.rtkCombined.ok) {
       result(p + "rtklib_combined_s", r.rtkCombined.seconds);
+      result(p + "rtklib_combined_cpu_s", r.rtkCombined.cpuSeconds);
       if (r.epochs) result(p + "rtklib_combined_epochs_per_s", r.epochs / r.rtkCombined.seconds);
       result(p + "rtklib_combined_maxrss_mb", r.rtkCombined.maxRssMb, "%.1f");
       if (r.rtkFix >= 0) result(p + "rtklib_combined_fix_rate", r.rtkFix);
       if (r.sg.ok) result(p + "ratio_slipguard_over_rtklib_combined", r.sg.seconds / r.rtkCombined.seconds);
+      if (r.sg.ok) result(p + "cpu_ratio_slipguard_over_rtklib_combined", r.sg.cpuSeconds / r.rtkCombined.cpuSeconds);
     }
   };
   for (const auto& r : rows) printRow(r);
+
+  // Where each solve's time goes (summary.json of its last run; wall - total_s is the process
+  // start and the writing of the outputs, which total_s does not include).
+  std::printf("\nslipguard time by stage (s, last run; solve_s holds the solver stages, the fixing and the covariance):\n");
+  std::printf("%-18s %7s %7s %7s %8s %8s %7s %7s | solver stages (iterations)\n", "dataset", "read_s", "build_s", "solve_s",
+              "fixing_s", "covar_s", "total_s", "wall-t");
+  for (const auto& r : rows) {
+    if (r.timings.empty()) continue;
+    auto get = [&](const char* key) {
+      for (const auto& [k, v] : r.timings) if (k == key) return fmt(v, "%.3f");
+      return std::string("-");
+    };
+    std::string stages;
+    for (const auto& st : r.stages) stages += " " + st.name + " " + fmt(st.seconds, "%.3f") + " (" + std::to_string(st.iterations) + ")";
+    if (r.repreintegrated >= 0) stages += "; IMUs " + r.imusFused + ", " + std::to_string(r.repreintegrated) + " re-integrated";
+    std::printf("%-18s %7s %7s %7s %8s %8s %7s %7s |%s\n", r.name.c_str(), get("read_s").c_str(), get("build_s").c_str(),
+                get("solve_s").c_str(), get("fixing_s").c_str(), get("covariance_s").c_str(), get("total_s").c_str(),
+                r.sgInternal ? fmt(r.sg.seconds - *r.sgInternal, "%.3f").c_str() : "-", stages.c_str());
+  }
   if (!scale.empty()) {
     std::printf("%s\n", std::string(120, '-').c_str());
     for (const auto& s : scale) printRow(s.row);
@@ -504,9 +642,11 @@ int main(int argc, char** argv) {
                s60->row.rtkCombined.seconds / s10->row.rtkCombined.seconds);
     }
   }
-  std::printf("\ncolumns: sg_s = slipguard solve wall time (median of %d; 1 run for sim_*min), sg_int_s = its "
-              "summary.json timings.total_s, *_MB = peak RSS of the child (wait4 ru_maxrss), rtk_fwd / rtk_comb = "
-              "rnx2rtkp forward / combined wall time, sg/comb <= 1 is the target\n",
+  std::printf("\ncolumns: sg_s = slipguard solve wall time (median of %d interleaved runs; 1 run for sim_*min), sg_int_s = "
+              "its summary.json timings.total_s, sg_cpu its CPU time (user + system, all threads; cpu/comb the CPU-time ratio, "
+              "steadier than wall time on a loaded machine), *_MB = peak RSS of the child (wait4 ru_maxrss), rtk_fwd / rtk_comb = "
+              "rnx2rtkp forward / combined wall time, fwd_fix / cmb_fix their fix rates (Q=1), sg/comb <= 1 is the "
+              "target; +4imu / +imu0 = the same files solved with the cluster / IMU 0 alone fused\n",
               c.repeats);
   for (const auto& [name, value] : results) std::printf("RESULT %s %s\n", name.c_str(), value.c_str());
   std::printf("RESULT bench_total_s %.1f\n", std::chrono::duration<double>(Clock::now() - benchStart).count());
