@@ -120,6 +120,7 @@ struct Timed {
   bool ok = false;
   bool timedOut = false;  // then `seconds` is the timeout: a lower bound
   double seconds = 0, minSeconds = 0, maxSeconds = 0, maxRssMb = 0, cpuSeconds = 0;
+  double lastSeconds = 0;  // wall time of the last run (the one whose outputs are left)
   int runs = 0;
   std::string error;
 };
@@ -144,6 +145,7 @@ inline Timed timeRuns(int repeats, const std::function<RunResult(int)>& once) {
   t.runs = repeats;
   t.seconds = median(s);
   t.cpuSeconds = median(cpu);
+  t.lastSeconds = s.back();
   t.minSeconds = *std::min_element(s.begin(), s.end());
   t.maxSeconds = *std::max_element(s.begin(), s.end());
   return t;
@@ -180,6 +182,7 @@ inline std::vector<Timed> timeInterleaved(int repeats, const std::vector<std::fu
     t.runs = static_cast<int>(seconds[j].size());
     t.seconds = median(seconds[j]);
     t.cpuSeconds = median(cpu[j]);
+    t.lastSeconds = seconds[j].back();
     t.minSeconds = *std::min_element(seconds[j].begin(), seconds[j].end());
     t.maxSeconds = *std::max_element(seconds[j].begin(), seconds[j].end());
   }

@@ -588,8 +588,8 @@ int main(int argc, char** argv) {
   };
   for (const auto& r : rows) printRow(r);
 
-  // Where each solve's time goes (summary.json of its last run; wall - total_s is the process
-  // start and the writing of the outputs, which total_s does not include).
+  // Where each solve's time goes (summary.json of its last run; that run's wall time - total_s is
+  // the process start and the writing of the outputs, which total_s does not include).
   std::printf("\nslipguard time by stage (s, last run; solve_s holds the solver stages, the fixing and the covariance):\n");
   std::printf("%-18s %7s %7s %7s %8s %8s %7s %7s | solver stages (iterations)\n", "dataset", "read_s", "build_s", "solve_s",
               "fixing_s", "covar_s", "total_s", "wall-t");
@@ -604,7 +604,7 @@ int main(int argc, char** argv) {
     if (r.repreintegrated >= 0) stages += "; IMUs " + r.imusFused + ", " + std::to_string(r.repreintegrated) + " re-integrated";
     std::printf("%-18s %7s %7s %7s %8s %8s %7s %7s |%s\n", r.name.c_str(), get("read_s").c_str(), get("build_s").c_str(),
                 get("solve_s").c_str(), get("fixing_s").c_str(), get("covariance_s").c_str(), get("total_s").c_str(),
-                r.sgInternal ? fmt(r.sg.seconds - *r.sgInternal, "%.3f").c_str() : "-", stages.c_str());
+                r.sgInternal ? fmt(r.sg.lastSeconds - *r.sgInternal, "%.3f").c_str() : "-", stages.c_str());
   }
   if (!scale.empty()) {
     std::printf("%s\n", std::string(120, '-').c_str());
