@@ -93,6 +93,6 @@ if [ -d "$NAGOYA" ]; then
 fi
 echo "== the simulated drive, $(wc -l < "$RUNS") ways: each run scored against demo_out/sim/truth.csv (also demo_out/demo_table.md)"
 /usr/bin/python3 "$ROOT/tools/demo_table.py" "$RUNS" -o "$OUT/demo_table.md" | sed 's/^/  /'
-echo "  fix % of the epochs each run wrote (none in the tunnel or under the overpasses); a wrong fix is > 10 cm from the truth;"
+echo "  fix % of the epochs each run wrote (IMU-only states in the tunnel and under the overpasses: scored apart in 'in GNSS gaps'); a wrong fix is > 10 cm from the truth;"
 echo "  seconds: wall time of each command (the cluster run's includes drawing its solution.png)"
 echo "== done: outputs in demo_out/ (cluster run vs truth: demo_out/solve/solution_vs_truth.png)"

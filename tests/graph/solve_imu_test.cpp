@@ -128,8 +128,9 @@ TEST(SolveImu, SimDriveSingleImu) {
 // The project's simulator writes each IMU's true bias (imu_bias_truth.csv, after its calibration
 // file). The fused IMU's bias is the fusion-weighted mean; its uncalibrated scale and
 // misalignment, applied to the specific force of a level board, read as accelerometer bias too
-// (up to 3.6 mg on z), so that term joins the truth. Measured over all 289 epochs: normalised
-// errors rms 0.7-1.3 per component, worst 3.3 sigma (accel y), 1.7 % of accel-y epochs beyond 3.
+// (up to 3.6 mg on z), so that term joins the truth. Measured over all 301 epochs (12 of them
+// IMU-only in GNSS gaps): normalised errors rms 0.7-1.3 per component, worst 3.3 sigma (accel y),
+// 1.7 % of accel-y epochs beyond 3.
 TEST(SolveImu, OwnSimulatorBiasesAgreeWithTruthWithinTheirSigmas) {
   const std::string dir = testSubfolder("sim");
   sim::runSimulation(sim::loadScenario(std::string(SLIPGUARD_SOURCE_DIR) + "/data/sim_drive.yaml"), dir);
@@ -192,7 +193,7 @@ TEST(SolveImu, OwnSimulatorBiasesAgreeWithTruthWithinTheirSigmas) {
     }
     ++n;
   }
-  ASSERT_GT(n, 250);
+  ASSERT_GT(n, 290);
   std::cout << "bias errors over " << n << " epochs: rms z " << (sumZ2 / n).cwiseSqrt().transpose() << ", worst " << worst
             << " sigma, beyond 3 sigma " << (beyond3 / n).transpose() << "\n";
   for (int i = 0; i < 6; ++i) {
@@ -205,8 +206,8 @@ TEST(SolveImu, OwnSimulatorBiasesAgreeWithTruthWithinTheirSigmas) {
 
 // An IMU that fails mid-drive (data/sim_imu_fault.yaml: IMU 2's z gyro steps by 1000 deg/h at
 // 150 s; data/sim_imu_stuck.yaml: IMU 1 frozen from 150 s): the fusion excludes it and the solve
-// stays within 20 % of the healthy drive (issue 9). Measured: h rms 2.4 / 2.3 / 2.3 mm, v rms
-// 2.2 / 2.3 / 2.3 mm (healthy / bias step / stuck), all 289 epochs fixed.
+// stays within 20 % of the healthy drive (issue 9). Measured: h rms 2.5 / 2.5 / 2.4 mm, v rms
+// 2.5 / 2.5 / 2.5 mm (healthy / bias step / stuck), all 289 GNSS epochs fixed.
 TEST(SolveImu, AFailingImuIsExcludedAndTheSolveStaysWithin20PercentOfTheHealthyRun) {
   // Returns the score and the number of faults the fusion excluded (summary.json).
   auto solveScenario = [](const std::string& name, int& faultsExcluded) {
