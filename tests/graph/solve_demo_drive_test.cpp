@@ -66,6 +66,14 @@ TEST(SolveDemoDrive, SmootherWithAndWithoutImuFixesWhereRtklibDoesNot) {
   EXPECT_LT(one.score.verticalRms, 0.0034);
   EXPECT_LT(gnss.score.verticalRms, 0.0045);
   EXPECT_LT(cluster.score.verticalRms, 0.8 * gnss.score.verticalRms);  // measured ratio 0.63
+  // The tunnel and the overpasses: 12 IMU-only states (Q 7) in the IMU runs, none without.
+  // Measured: horizontal RMS 4.6 mm with the cluster, 8.0 mm with IMU 0.
+  EXPECT_EQ(cluster.score.bridged, 12u);
+  EXPECT_EQ(one.score.bridged, 12u);
+  EXPECT_EQ(gnss.score.bridged, 0u);
+  EXPECT_LT(cluster.score.bridgedHorizontalRms, 0.0060);
+  EXPECT_LT(one.score.bridgedHorizontalRms, 0.0100);
+  EXPECT_LT(cluster.score.bridgedHorizontalRms, one.score.bridgedHorizontalRms);
   EXPECT_GE(cluster.report.fixedAmbiguities, 160u);
   EXPECT_GE(gnss.report.fixedAmbiguities, 160u);
 
