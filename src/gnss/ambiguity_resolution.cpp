@@ -93,27 +93,61 @@ std::string describe(const Attempt& last, int attempts, const AmbiguityResolutio
   return s.str();
 }
 
+// Partial fixing: drop the worst-determined ambiguities until the rest validates. One at a time
+// for the first kLinearDrops (a few new arcs: the usual case), then with doubling steps and a
+// bisection back to the smallest number dropped that validates: a session of 1000+ DDs with
+// hundreds poorly determined would otherwise need hundreds of LAMBDA searches of 1000 (142 s of
+// a 60-min solve). Validation is taken to be monotone in the number dropped there.
+constexpr std::size_t kLinearDrops = 8;
+
 AmbiguityResolution resolveChecked(const Eigen::VectorXd& a, const Eigen::MatrixXd& Q,
                                    const AmbiguityResolutionOptions& options) {
   AmbiguityResolution out;
   const int minFixed = std::max(1, options.minFixed);
-  std::vector<int> order = dropOrder(Q);  // order[0] is dropped first
-  size_t dropped = 0;
+  const std::vector<int> order = dropOrder(Q);  // order[0] is dropped first
   Attempt last;
-  while (static_cast<int>(order.size() - dropped) >= minFixed) {
-    std::vector<int> active(order.begin() + dropped, order.end());
+  auto attempt = [&](std::size_t dropped, std::vector<int>& active) {
+    active.assign(order.begin() + static_cast<std::ptrdiff_t>(dropped), order.end());
     std::sort(active.begin(), active.end());
     ++out.attempts;
     last = tryFix(select(a, active), select(Q, active, active), options);
     out.ratio = last.ratio;
     out.successRate = last.successRate;
-    if (last.valid) {
-      out.fixed = true;
-      out.fixedIndices = active;
-      out.integers = last.best;
-      return out;
+    return last;
+  };
+  auto accept = [&](const std::vector<int>& active, const Attempt& at) {
+    out.fixed = true;
+    out.fixedIndices = active;
+    out.integers = at.best;
+    out.ratio = at.ratio;
+    out.successRate = at.successRate;
+    return out;
+  };
+  if (static_cast<int>(order.size()) >= minFixed) {
+    const std::size_t maxDrop = order.size() - static_cast<std::size_t>(minFixed);
+    std::vector<int> active;
+    std::size_t lastFailed = 0;
+    bool failed = false;
+    for (std::size_t d = 0; d <= maxDrop;) {
+      const Attempt at = attempt(d, active);
+      if (at.valid) {
+        if (!failed || d == lastFailed + 1) return accept(active, at);
+        std::size_t lo = lastFailed, hi = d;  // lo fails, hi validates
+        std::vector<int> bestActive = active;
+        Attempt best = at;
+        while (hi - lo > 1) {
+          const std::size_t mid = lo + (hi - lo) / 2;
+          const Attempt m = attempt(mid, active);
+          if (m.valid) hi = mid, best = m, bestActive = active;
+          else lo = mid;
+        }
+        return accept(bestActive, best);
+      }
+      lastFailed = d;
+      failed = true;
+      if (d == maxDrop) break;
+      d = d < kLinearDrops ? d + 1 : std::min(2 * d, maxDrop);
     }
-    ++dropped;
   }
   out.reason = describe(last, out.attempts, options);
   return out;

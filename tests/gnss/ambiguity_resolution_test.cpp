@@ -334,7 +334,9 @@ TEST(AmbiguityResolutionTest, Timing200) {
     for (int i = 0; i < n; ++i)
       if (std::find(planted.begin(), planted.end(), i) == planted.end()) expected.push_back(i);
     EXPECT_EQ(r.fixedIndices, expected);
-    EXPECT_EQ(r.attempts, 41);
+    // 0..8 dropped one at a time, then 16, 32 fail, 64 validates, bisection 48, 40, 36, 38, 39
+    // (linear dropping took 41).
+    EXPECT_EQ(r.attempts, 17);
     EXPECT_EQ(r.integers, pick(truth, expected));
   }
 }

@@ -11,7 +11,9 @@
 //
 // Partial fixing (Teunissen, Joosten & Tiberius 2000 style, ordered by variance): if a set
 // fails, drop the ambiguity with the largest variance Q_ii (ties: the higher index) and retry,
-// until it validates or fewer than minFixed remain. Each attempt is one O(n^3) LAMBDA call.
+// until it validates or fewer than minFixed remain. Each attempt is one O(n^3) LAMBDA call, so
+// after 8 single drops the number dropped doubles, and a bisection then finds the smallest
+// number dropped that validates (O(log n) attempts for sessions of 1000+ DDs).
 //
 // Wide lane first (Melbourne-Wubbena-style cascade, in the ambiguity domain): with W the m x n
 // matrix of rows e_i1 - e_i2, w = W a, Q_ww = W Q W^T, Q_aw = Q W^T. The wide lanes are
@@ -49,8 +51,8 @@ struct AmbiguityResolution {
 };
 
 /// Full, then partial fixing: if the whole set does not validate (ratio AND success rate), drop the
-/// worst-determined ambiguity (largest variance, Q diagonal) and retry, until it validates or fewer
-/// than minFixed remain. A subset whose search exceeds kMaxSearchNodes counts as not validated.
+/// worst-determined ambiguities (largest variance, Q diagonal) and retry, until it validates or fewer
+/// than minFixed remain (one at a time, then doubling and bisection, as above). A subset whose search exceeds kMaxSearchNodes counts as not validated.
 AmbiguityResolution resolveAmbiguities(const Eigen::VectorXd& a, const Eigen::MatrixXd& Q,
                                        const AmbiguityResolutionOptions& options = {});
 
