@@ -56,6 +56,10 @@ SessionProblem::SessionProblem(const Session& session, const SessionProblemOptio
   po.enable_fast_removal = hasImu();  // re-integrated IMU factors are replaced
   problem_ = std::make_unique<ceres::Problem>(po);
   initialiseStates();
+  if (hasImu()) {
+    imuFactorOf_.assign(states_.size(), 0);
+    preintegrationBias_.assign(states_.size(), ins::ImuBias::Zero());
+  }
   for (int k = 0; k < static_cast<int>(states_.size()); ++k) {
     addEpochFactors(k);
     if (k > 0) hasImu() ? addImuFactors(k) : addMotionFactor(k);
@@ -202,10 +206,8 @@ void SessionProblem::addImuFactors(int k) {
   record.block = problem_->AddResidualBlock(imuFactorFor(k, Eigen::Map<const ins::ImuBias>(a.bias)), nullptr,
                                             a.position, a.attitude, a.velocity, a.bias, b.position, b.attitude,
                                             b.velocity);
-  imuFactorOf_.resize(states_.size(), 0);
   imuFactorOf_[static_cast<std::size_t>(k)] = factors_.size();
   factors_.push_back(record);
-  preintegrationBias_.resize(states_.size(), ins::ImuBias::Zero());
   preintegrationBias_[static_cast<std::size_t>(k)] = Eigen::Map<const ins::ImuBias>(a.bias);
 
   record.kind = FactorKind::BiasWalk;
@@ -326,7 +328,7 @@ class IterationProgress : public ceres::IterationCallback {
 };
 }  // namespace
 
-ceres::Solver::Summary SessionProblem::solve(int maxIterations, const io::ProgressFn& progress, const std::string& stage) {
+ceres::Solver::Options SessionProblem::solverOptions(int maxIterations) {
   ceres::Solver::Options o;
   o.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
   o.sparse_linear_algebra_library_type = ceres::SUITE_SPARSE;
@@ -338,6 +340,11 @@ ceres::Solver::Summary SessionProblem::solve(int maxIterations, const io::Progre
   o.function_tolerance = 1e-10;
   o.gradient_tolerance = 1e-14;
   o.num_threads = 1;
+  return o;
+}
+
+ceres::Solver::Summary SessionProblem::solve(int maxIterations, const io::ProgressFn& progress, const std::string& stage) {
+  ceres::Solver::Options o = solverOptions(maxIterations);
   IterationProgress callback(progress, stage, maxIterations);
   if (progress) o.callbacks.push_back(&callback);
   ceres::Solver::Summary summary;

@@ -37,16 +37,9 @@ using Clock = std::chrono::steady_clock;
 
 double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
-// As SessionProblem::solve.
+// With the options of SessionProblem::solve.
 ceres::Solver::Summary solveStage(graph::SessionProblem& problem, int maxIterations) {
-  ceres::Solver::Options o;
-  o.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
-  o.sparse_linear_algebra_library_type = ceres::SUITE_SPARSE;
-  o.max_num_iterations = maxIterations;
-  o.parameter_tolerance = 1e-14;
-  o.function_tolerance = 1e-10;
-  o.gradient_tolerance = 1e-14;
-  o.num_threads = 1;
+  const ceres::Solver::Options o = graph::SessionProblem::solverOptions(maxIterations);
   ceres::Solver::Summary summary;
   ceres::Solve(o, &problem.problem(), &summary);
   return summary;

@@ -94,6 +94,8 @@ class SessionProblem {
   /// `progress` (optional) hears (stage, iteration, maxIterations) after every iteration.
   ceres::Solver::Summary solve(int maxIterations = 200, const io::ProgressFn& progress = {},
                                const std::string& stage = "solve");
+  /// The solver options of solve() (SuiteSparse sparse normal Cholesky, tight tolerances).
+  static ceres::Solver::Options solverOptions(int maxIterations);
   FactorResidual evaluate(const FactorRecord& factor) const;
 
   bool hasImu() const { return options_.imu != nullptr; }
