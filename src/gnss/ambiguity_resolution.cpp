@@ -94,11 +94,14 @@ std::string describe(const Attempt& last, int attempts, const AmbiguityResolutio
 }
 
 // Partial fixing: drop the worst-determined ambiguities until the rest validates. One at a time
-// for the first kLinearDrops (a few new arcs: the usual case), then with doubling steps and a
-// bisection back to the smallest number dropped that validates: a session of 1000+ DDs with
-// hundreds poorly determined would otherwise need hundreds of LAMBDA searches of 1000 (142 s of
-// a 60-min solve). Validation is taken to be monotone in the number dropped there.
-constexpr std::size_t kLinearDrops = 8;
+// for the first kLinearDrops (up to dozens of new arcs: every session of the test data), then
+// with doubling steps and a bisection back to the smallest number dropped that validates: a
+// session of 1000+ DDs with hundreds poorly determined would otherwise need hundreds of LAMBDA
+// searches of 1000 (142 s of a 60-min solve). The bisection takes validation to be monotone in
+// the number dropped, which it is not always: with 8 single drops, sept_3034 took a subset that
+// validated with a wrong integer (11.8 cm off its L1-only solution); with 64 it keeps the
+// one-at-a-time answer.
+constexpr std::size_t kLinearDrops = 64;
 
 AmbiguityResolution resolveChecked(const Eigen::VectorXd& a, const Eigen::MatrixXd& Q,
                                    const AmbiguityResolutionOptions& options) {

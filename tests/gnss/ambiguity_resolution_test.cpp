@@ -334,9 +334,27 @@ TEST(AmbiguityResolutionTest, Timing200) {
     for (int i = 0; i < n; ++i)
       if (std::find(planted.begin(), planted.end(), i) == planted.end()) expected.push_back(i);
     EXPECT_EQ(r.fixedIndices, expected);
-    // 0..8 dropped one at a time, then 16, 32 fail, 64 validates, bisection 48, 40, 36, 38, 39
-    // (linear dropping took 41).
-    EXPECT_EQ(r.attempts, 17);
+    // 40 dropped one at a time (doubling starts after 64).
+    EXPECT_EQ(r.attempts, 41);
+    EXPECT_EQ(r.integers, pick(truth, expected));
+  }
+  {
+    // 100 of 200 poorly determined: past 64 single drops the number dropped doubles (128
+    // validates) and the bisection comes back to exactly the 100 planted.
+    std::mt19937_64 rng(2026);
+    Eigen::MatrixXd Q = gnssLikeCovariance(n, 0.0004, 0.01, rng);
+    std::vector<int> planted;
+    for (int i = 1; i < n; i += 2) planted.push_back(i);
+    for (size_t k = 0; k < planted.size(); ++k) Q(planted[k], planted[k]) += 1.0 + 0.02 * k;
+    const Eigen::VectorXd truth = randomIntegers(n, rng);
+    const Eigen::VectorXd a = sampleFloat(truth, Q, rng);
+    const AmbiguityResolution r = resolveAmbiguities(a, Q);
+    std::cout << "[timing] resolveAmbiguities n=200 with 100 ill-determined: " << r.attempts << " attempt(s)\n";
+    ASSERT_TRUE(r.fixed) << r.reason;
+    std::vector<int> expected;
+    for (int i = 0; i < n; i += 2) expected.push_back(i);
+    EXPECT_EQ(r.fixedIndices, expected);
+    EXPECT_EQ(r.attempts, 65 + 1 + 6);  // 0..64, 128, then 96 112 104 100 98 99
     EXPECT_EQ(r.integers, pick(truth, expected));
   }
 }

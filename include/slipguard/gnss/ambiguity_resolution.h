@@ -12,7 +12,7 @@
 // Partial fixing (Teunissen, Joosten & Tiberius 2000 style, ordered by variance): if a set
 // fails, drop the ambiguity with the largest variance Q_ii (ties: the higher index) and retry,
 // until it validates or fewer than minFixed remain. Each attempt is one O(n^3) LAMBDA call, so
-// after 8 single drops the number dropped doubles, and a bisection then finds the smallest
+// after 64 single drops the number dropped doubles, and a bisection then finds the smallest
 // number dropped that validates (O(log n) attempts for sessions of 1000+ DDs).
 //
 // Wide lane first (Melbourne-Wubbena-style cascade, in the ambiguity domain): with W the m x n
