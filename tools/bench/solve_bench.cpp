@@ -24,6 +24,7 @@
 // Environment: SLIPGUARD_SHARED_DATA (default: the configured ../shared/data),
 //              SLIPGUARD_BIN (default: the slipguard built beside this bench).
 #include "bench_process.h"
+#include "solve_bench_inputs.h"
 
 #include <yaml-cpp/yaml.h>
 
@@ -58,116 +59,6 @@ using Clock = std::chrono::steady_clock;
 namespace {
 
 using namespace slipguard::bench;
-
-// ---------------------------------------------------------------------------------------------
-// Configurations
-
-/// One way of solving a data set's files: GNSS-only, or with the IMU log fused (all IMUs of the
-/// cluster, or those of imu_select).
-struct Variant {
-  std::string suffix;  // appended to the data set's name in the table ("" = GNSS-only)
-  fs::path imu, cluster;
-  std::vector<int> imuSelect;  // empty: every IMU of the cluster
-};
-
-struct Dataset {
-  std::string name;
-  fs::path rover, base;
-  std::vector<fs::path> nav;
-  std::string systems;                 // letters, e.g. "GECJ"
-  std::optional<std::string> baseLlh;  // "lat lon h" (deg, deg, m ellipsoidal); none: base header
-  int frequencies = 2;
-  std::vector<Variant> variants{Variant{}};  // each solved beside the same RTKLIB runs
-};
-
-int rtklibNavsys(const std::string& systems) {
-  int n = 0;
-  for (char c : systems) n |= c == 'G' ? 1 : c == 'R' ? 4 : c == 'E' ? 8 : c == 'J' ? 16 : c == 'C' ? 32 : 0;
-  return n;
-}
-
-void writeSolveConfig(const Dataset& d, const Variant& v, const fs::path& yaml, const fs::path& outDir) {
-  std::ofstream f(yaml);
-  f << "# written by solve_bench\n";
-  f << "rover: " << d.rover.string() << "\nbase: " << d.base.string() << "\nnav: [";
-  for (std::size_t i = 0; i < d.nav.size(); ++i) f << (i ? ", " : "") << d.nav[i].string();
-  f << "]\n";
-  if (!v.imu.empty()) {
-    f << "imu: " << v.imu.string() << "\ncluster: " << v.cluster.string() << "\n";
-    if (!v.imuSelect.empty()) {
-      f << "imu_select: [";
-      for (std::size_t i = 0; i < v.imuSelect.size(); ++i) f << (i ? ", " : "") << v.imuSelect[i];
-      f << "]\n";
-    }
-  }
-  if (d.baseLlh) {
-    std::istringstream in(*d.baseLlh);
-    std::string a, b, c;
-    in >> a >> b >> c;
-    f << "base_position_llh: [" << a << ", " << b << ", " << c << "]\n";
-  }
-  f << "systems: [";
-  for (std::size_t i = 0; i < d.systems.size(); ++i) f << (i ? ", " : "") << d.systems[i];
-  f << "]\nfrequencies: " << d.frequencies << "\nelevation_mask_deg: 15\noutput_dir: " << outDir.string() << "\n";
-}
-
-/// data/rtklib_rtk.conf with the keys of `overrides` replaced (a built-in copy if the file is absent).
-void writeRtklibConfig(const fs::path& path, const std::map<std::string, std::string>& overrides) {
-  std::string text = readText(fs::path(SLIPGUARD_SOURCE_DIR) / "data" / "rtklib_rtk.conf");
-  if (text.empty())
-    text = "pos1-posmode=kinematic\npos1-frequency=l1+2\npos1-soltype=forward\npos1-elmask=15\npos1-ionoopt=brdc\n"
-           "pos1-tropopt=saas\npos1-sateph=brdc\npos1-navsys=41\npos2-armode=continuous\npos2-arthres=3\n"
-           "out-solformat=llh\nant2-postype=rinexhead\n";
-  std::ofstream f(path);
-  std::istringstream in(text);
-  std::string line;
-  while (std::getline(in, line)) {
-    const auto eq = line.find('=');
-    std::string key = eq == std::string::npos ? "" : line.substr(0, eq);
-    key.erase(std::remove_if(key.begin(), key.end(), [](unsigned char c) { return std::isspace(c); }), key.end());
-    if (!key.empty() && key[0] != '#' && overrides.count(key)) continue;
-    f << line << "\n";
-  }
-  f << "# solve_bench overrides\n";
-  for (const auto& [k, v] : overrides) f << k << "=" << v << "\n";
-}
-
-std::map<std::string, std::string> rtklibOverrides(const Dataset& d, const std::string& soltype) {
-  std::map<std::string, std::string> o{{"pos1-soltype", soltype},
-                                       {"pos1-navsys", std::to_string(rtklibNavsys(d.systems))},
-                                       {"pos1-frequency", d.frequencies == 1 ? "l1" : d.frequencies == 2 ? "l1+2" : "l1+2+3"},
-                                       {"pos1-elmask", "15"}};
-  if (d.baseLlh) {
-    std::istringstream in(*d.baseLlh);
-    std::string a, b, c;
-    in >> a >> b >> c;
-    o["ant2-postype"] = "llh";
-    o["ant2-pos1"] = a;
-    o["ant2-pos2"] = b;
-    o["ant2-pos3"] = c;
-  } else {
-    o["ant2-postype"] = "rinexhead";
-  }
-  return o;
-}
-
-/// Fraction of Q=1 rows of an RTKLIB .pos file.
-double posFixRate(const fs::path& pos) {
-  std::ifstream in(pos);
-  std::string line;
-  std::size_t rows = 0, fixed = 0;
-  while (std::getline(in, line)) {
-    if (line.empty() || line[0] == '%') continue;
-    std::istringstream s(line);
-    std::string date, time;
-    int q = 0;
-    double x, y, z;
-    if (!(s >> date >> time >> x >> y >> z >> q)) continue;
-    ++rows;
-    fixed += q == 1;
-  }
-  return rows ? static_cast<double>(fixed) / rows : 0.0;
-}
 
 // ---------------------------------------------------------------------------------------------
 // Results
