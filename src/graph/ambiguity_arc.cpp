@@ -1,7 +1,5 @@
 #include "slipguard/graph/ambiguity_arc.h"
 
-#include "slipguard/core/error.h"
-
 #include <cmath>
 
 namespace slipguard::graph {
@@ -10,7 +8,7 @@ const char* toString(ArcStart start) {
   switch (start) {
     case ArcStart::First: return "first";
     case ArcStart::LossOfLock: return "lli";
-    case ArcStart::GeometryFree: return "geometry_free";
+    case ArcStart::PreScreen: return "pre_screen";
     case ArcStart::Gap: return "gap";
     case ArcStart::Split: return "split";
   }
@@ -22,8 +20,10 @@ int AmbiguityArcs::observe(const CarrierSingleDifference& carrier, int epoch, co
   auto it = open_.find(key);
   std::optional<ArcStart> start;
   if (it == open_.end()) start = ArcStart::First;
+  else if (carrier.link == ArcLink::Break) start = ArcStart::Split;
+  else if (carrier.link == ArcLink::Continue) start = std::nullopt;
   else if (carrier.lossOfLock) start = ArcStart::LossOfLock;
-  else if (carrier.geometryFreeJump) start = ArcStart::GeometryFree;
+  else if (carrier.preScreen) start = ArcStart::PreScreen;
   else if (it->second.lastEpoch != epoch - 1 || t - it->second.lastTime > maxGap_) start = ArcStart::Gap;
   if (start) {
     AmbiguityArc arc;
@@ -34,6 +34,8 @@ int AmbiguityArcs::observe(const CarrierSingleDifference& carrier, int epoch, co
     arc.baseCode = carrier.baseCode;
     arc.wavelength = carrier.wavelength;
     arc.start = *start;
+    if (*start == ArcStart::PreScreen) arc.detector = carrier.preScreen->detector;
+    if (it != open_.end()) arc.previous = it->second.arc;
     arc.firstEpoch = epoch;
     arcs_.push_back(arc);
     it = open_.insert_or_assign(key, Open{arc.id, epoch, t}).first;
@@ -48,23 +50,6 @@ int AmbiguityArcs::observe(const CarrierSingleDifference& carrier, int epoch, co
   it->second.lastEpoch = epoch;
   it->second.lastTime = t;
   return arc.id;
-}
-
-int AmbiguityArcs::split(int id, int epoch, int lastEpochBefore, int epochsBefore) {
-  AmbiguityArc& old = (*this)[id];
-  if (epoch <= old.firstEpoch || epoch > old.lastEpoch || epochsBefore <= 0 || epochsBefore >= old.epochs)
-    throw Error("cannot split arc " + std::to_string(id) + " at epoch " + std::to_string(epoch));
-  AmbiguityArc next = old;
-  next.id = static_cast<int>(arcs_.size());
-  next.start = ArcStart::Split;
-  next.firstEpoch = epoch;
-  next.epochs = old.epochs - epochsBefore;
-  old.lastEpoch = lastEpochBefore;
-  old.epochs = epochsBefore;
-  arcs_.push_back(next);
-  for (auto& [key, open] : open_)
-    if (open.arc == id) open.arc = next.id;
-  return next.id;
 }
 
 }  // namespace slipguard::graph

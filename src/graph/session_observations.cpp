@@ -109,10 +109,12 @@ void screenGeometryFree(SessionEpoch& epoch, Session& session, gnss::GeometryFre
     if (!first || !second || g == epoch.geometry.end()) continue;
     const double gf = first->wavelength * first->phaseCycles - second->wavelength * second->phaseCycles;
     const auto jump = screen.test(sat, epoch.time, gf, g->second.elevation);
-    if (jump && jump->slip) {
-      ++session.geometryFreeSlips;
-      for (auto* c : carriers) c->geometryFreeJump = true;
-    }
+    if (jump && jump->slip)
+      for (auto* c : carriers) {
+        if (c->preScreen) continue;
+        c->preScreen = PreScreenFlag{"geometry_free", jump->statistic, jump->threshold};
+        ++session.preScreenFlags["geometry_free"];
+      }
   }
 }
 

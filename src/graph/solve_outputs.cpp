@@ -138,7 +138,8 @@ io::JsonObject solveSummary(const Session& session, const SessionProblem& proble
   std::map<std::string, std::size_t> factorCounts, arcStarts;
   for (const auto& f : problem.factors()) ++factorCounts[toString(f.kind)];
   for (const auto& a : problem.arcs()) ++arcStarts[toString(a.start)];
-  io::JsonObject factors, starts, bands, warningCounts, timing, fixing;
+  io::JsonObject factors, starts, bands, warningCounts, timing, fixing, preScreens;
+  for (const auto& [k, v] : session.preScreenFlags) preScreens.add(k, v);
   for (const auto& [k, v] : factorCounts) factors.add(k, v);
   for (const auto& [k, v] : arcStarts) starts.add(k, v);
   for (const auto& [system, list] : session.bands) bands.add(std::string(1, system), std::string(list.begin(), list.end()));
@@ -174,7 +175,7 @@ io::JsonObject solveSummary(const Session& session, const SessionProblem& proble
       .add("rover_epochs", session.roverEpochs)
       .add("paired_epochs", session.pairedEpochs)
       .add("epochs_without_dd", session.epochsWithoutDd)
-      .add("geometry_free_slips", session.geometryFreeSlips)
+      .add("pre_screen_flags", preScreens)
       .add("fixed_epochs", counts.fixed)
       .add("float_epochs", counts.floating)
       .add("code_only_epochs", counts.codeOnly)

@@ -1,8 +1,6 @@
 // Ambiguity arcs open at the first observation, at a loss-of-lock indicator and after a gap,
-// keep one arc per satellite and signal pair, and split at a given epoch.
+// keep one arc per satellite and signal pair, and follow the slip stage's links.
 #include "slipguard/graph/ambiguity_arc.h"
-
-#include "slipguard/core/error.h"
 
 #include <gtest/gtest.h>
 
@@ -49,22 +47,32 @@ TEST(AmbiguityArcs, OpensAtFirstLliAndGap) {
   EXPECT_EQ(arcs[a].group(), "GL1C/L1C");
 }
 
-TEST(AmbiguityArcs, SplitHandsTheRestToANewArc) {
+TEST(AmbiguityArcs, TheSlipStagesLinkOverridesFlagsAndGaps) {
   AmbiguityArcs arcs(1.5);
   const GpsTime t0(1400000000, 0.0);
-  int id = -1;
-  for (int k = 0; k < 10; ++k) id = arcs.observe(carrier("E11", "L1C", k, 0.0), k, t0 + k);
-  const int next = arcs.split(id, 6, 5, 6);
-  EXPECT_EQ(arcs[id].lastEpoch, 5);
-  EXPECT_EQ(arcs[id].epochs, 6);
-  EXPECT_EQ(arcs[next].firstEpoch, 6);
-  EXPECT_EQ(arcs[next].lastEpoch, 9);
-  EXPECT_EQ(arcs[next].epochs, 4);
-  EXPECT_EQ(arcs[next].start, ArcStart::Split);
-  // The open arc is now the new one.
-  EXPECT_EQ(arcs.observe(carrier("E11", "L1C", 10, 0.0), 10, t0 + 10.0), next);
-  EXPECT_THROW(arcs.split(id, 0, 0, 1), Error);
-  EXPECT_THROW(arcs.split(next, 30, 29, 2), Error);
+  const int a = arcs.observe(carrier("E11", "L1C", 0, 0.0), 0, t0);
+  // Break: a new arc even though nothing flagged it, linked to the one before.
+  CarrierSingleDifference c = carrier("E11", "L1C", 1, 0.0);
+  c.link = ArcLink::Break;
+  const int b = arcs.observe(c, 1, t0 + 1.0);
+  EXPECT_NE(b, a);
+  EXPECT_EQ(arcs[b].start, ArcStart::Split);
+  EXPECT_EQ(arcs[b].previous, a);
+  EXPECT_EQ(arcs[a].previous, -1);
+  // Continue: the arc goes on through a loss of lock and a gap of two epochs.
+  c = carrier("E11", "L1C", 2, 0.0, true);
+  c.link = ArcLink::Continue;
+  EXPECT_EQ(arcs.observe(c, 2, t0 + 2.0), b);
+  c.lossOfLock = false;
+  EXPECT_EQ(arcs.observe(c, 5, t0 + 5.0), b);
+  EXPECT_EQ(arcs[b].epochs, 3);
+  // A pre-screen flag starts an arc that names its detector.
+  c = carrier("E11", "L1C", 6, 0.0);
+  c.preScreen = PreScreenFlag{"geometry_free", 0.05, 0.02};
+  const int g = arcs.observe(c, 6, t0 + 6.0);
+  EXPECT_EQ(arcs[g].start, ArcStart::PreScreen);
+  EXPECT_EQ(arcs[g].detector, "geometry_free");
+  EXPECT_EQ(arcs[g].previous, b);
 }
 
 }  // namespace

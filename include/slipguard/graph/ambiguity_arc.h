@@ -2,9 +2,10 @@
 // Ambiguity arcs: one float single-differenced (rover - base) ambiguity per satellite, signal
 // and stretch of continuous tracking. An arc is a first-class object because several parts of
 // the smoother change them: the session opens one at the first observation, at a loss-of-lock
-// indicator, and after a gap (a signal not tracked at the previous epoch, or missing longer
-// than the gap limit); the slip logic splits one at a slip epoch and may merge two again with
-// an integer offset; the fixing step holds double differences of arcs at integers.
+// indicator, at a pre-screen's slip flag, and after a gap (a signal not tracked at the previous
+// epoch, or missing longer than the gap limit); the slip stage splits one at a slip epoch and
+// merges two again with an integer offset (through the carriers' ArcLink: the problem is then
+// rebuilt, graph/slip_stage.h); the fixing step holds double differences of arcs at integers.
 #include "slipguard/core/time.h"
 #include "slipguard/gnss/types.h"
 #include "slipguard/graph/session_observations.h"
@@ -18,7 +19,7 @@
 
 namespace slipguard::graph {
 
-enum class ArcStart { First, LossOfLock, GeometryFree, Gap, Split };
+enum class ArcStart { First, LossOfLock, PreScreen, Gap, Split };
 const char* toString(ArcStart start);
 
 struct AmbiguityArc {
@@ -28,6 +29,8 @@ struct AmbiguityArc {
   std::string code, baseCode;  // rover and base carrier codes
   double wavelength = 0;       // m
   ArcStart start = ArcStart::First;
+  std::string detector;  // PreScreen: the screen that flagged it ("geometry_free", ...)
+  int previous = -1;     // the arc of the same satellite and signal before this one (-1: none)
   int firstEpoch = -1, lastEpoch = -1;  // session epoch indices, inclusive
   int epochs = 0;                       // epochs observed
   double value = 0;                     // cycles: the parameter block Ceres estimates
@@ -48,13 +51,10 @@ class AmbiguityArcs {
   explicit AmbiguityArcs(double maxGapSeconds) : maxGap_(maxGapSeconds) {}
 
   /// The arc of `carrier` at session epoch `epoch` (time `t`): the open arc of its satellite
-  /// and signal, or a new one at a loss of lock, after a gap, or at the first observation.
+  /// and signal, or a new one at a loss of lock, a pre-screen flag, after a gap, or at the first
+  /// observation. The carrier's ArcLink overrides: Break always starts an arc (ArcStart::Split),
+  /// Continue keeps the open one through flags and gaps.
   int observe(const CarrierSingleDifference& carrier, int epoch, const GpsTime& t);
-
-  /// Splits arc `id` at `epoch`: a new arc (ArcStart::Split) takes over from `epoch` on; the
-  /// old one ends at the previous epoch it was observed. Returns the new arc's id. The caller
-  /// moves the factors (the arcs do not know them).
-  int split(int id, int epoch, int lastEpochBefore, int epochsBefore);
 
   AmbiguityArc& operator[](int id) { return arcs_.at(static_cast<std::size_t>(id)); }
   const AmbiguityArc& operator[](int id) const { return arcs_.at(static_cast<std::size_t>(id)); }

@@ -9,9 +9,10 @@
 // the Sagnac term for the rover, this file for the base. The DD troposphere is the difference
 // of Saastamoinen at both receivers (rover at its SPP position: a metre off changes it < 1 mm).
 // Ionosphere is not modelled: it cancels over short baselines (say so for long ones).
-// Pre-screen: where a satellite has two bands, a jump of its single-differenced geometry-free
-// combination (gnss/geometry_free_screen.h) marks a slip, and its arcs restart there; the slip
-// logic of a later issue repairs such breaks.
+// Pre-screens: where a satellite has two bands, a jump of its single-differenced geometry-free
+// combination (gnss/geometry_free_screen.h) marks a slip; the first screen that fires on a
+// carrier is recorded in it (CarrierSingleDifference::preScreen) and its arc restarts there.
+// The slip stage (graph/slip_stage.h) then estimates the jump and repairs it or keeps the break.
 #include "slipguard/core/warnings.h"
 #include "slipguard/gnss/double_difference.h"
 #include "slipguard/gnss/spp.h"
@@ -21,6 +22,7 @@
 #include <Eigen/Core>
 
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -36,6 +38,19 @@ struct SatelliteGeometry {
   double elevation = 0;       // rad, at the rover
 };
 
+/// A pre-screen that flagged a carrier as slipped: its test statistic and threshold (same units).
+struct PreScreenFlag {
+  std::string detector;  // "geometry_free", "melbourne_wubbena", "doppler", ...
+  double statistic = 0, threshold = 0;
+};
+
+/// How the slip stage links a carrier to the arc before it (overriding the flags and gaps).
+enum class ArcLink {
+  Auto,      // the flags and gaps decide (ambiguity_arc.h)
+  Break,     // a new arc starts here (a slip candidate of the graph)
+  Continue,  // the arc before goes on (a repaired slip or a cleared candidate)
+};
+
 /// The single-differenced (rover - base) carrier of one satellite and signal at one epoch.
 struct CarrierSingleDifference {
   gnss::SatId sat;
@@ -45,7 +60,8 @@ struct CarrierSingleDifference {
   double phaseCycles = 0;      // rover - base carrier, cycles
   double codeMetres = 0;       // rover - base code of the same attribute, m (NaN when absent)
   bool lossOfLock = false;     // LLI bit 0 at either receiver
-  bool geometryFreeJump = false;  // the satellite's geometry-free combination jumped (a slip)
+  std::optional<PreScreenFlag> preScreen;  // the first pre-screen that flagged a slip here
+  ArcLink link = ArcLink::Auto;
 };
 
 struct SessionEpoch {
@@ -65,7 +81,7 @@ struct Session {
   std::vector<SessionEpoch> epochs;  // paired epochs with at least one double difference
   std::map<char, std::vector<char>> bands;  // system -> bands used, in priority order
   std::size_t roverEpochs = 0, baseEpochs = 0, pairedEpochs = 0, epochsWithoutDd = 0, sppFailures = 0;
-  std::size_t geometryFreeSlips = 0;  // satellite-epochs flagged by the geometry-free pre-screen
+  std::map<std::string, std::size_t> preScreenFlags;  // carriers flagged, by detector
 };
 
 /// Bands of each system in the order `frequencies: N` takes them (the first N that both
