@@ -19,7 +19,7 @@ systems: [G, E, C, J]                    # GPS, Galileo, BeiDou, QZSS (GLONASS i
 frequencies: 2                           # bands per system, the first N both receivers track of:
                                          #   GPS/QZSS L1 L2 L5, Galileo E1 E5b E5a, BeiDou B1I B2I B3I
 elevation_mask_deg: 15
-output_dir: ../demo_out/solve            # solution.pos, states.csv, residuals.csv, ambiguities.csv, summary.json
+output_dir: ../demo_out/solve            # solution.pos, states.csv, residuals.csv, ambiguities.csv, slips.csv, summary.json
 
 # Measurement noise of one receiver: sigma^2(el) = a^2 + b^2 / sin^2(el), with a = b = these.
 code_sigma_m: 0.3
@@ -40,3 +40,10 @@ min_fixed_ambiguities: 4                 # never fix a smaller set
 min_fixed_per_epoch: 4
 max_fixed_sigma_m: 0.05
 max_iterations: 200                      # per solver stage; more is reported as not converged
+# max_imu_bridge_s: 30                   # IMU sessions: GNSS gaps up to this long get IMU-only states
+# Cycle slips: carrier residual steps after the float solve, the receiver's LLI, the
+# pre-screens' flags and re-acquisitions break arcs; each break's jump is estimated and, where it
+# validates (LAMBDA, the ratio and success-rate thresholds above), repaired (slips.csv).
+slip_repair: true                        # false: breaks only start new arcs (nothing repaired)
+slip_false_alarm: 1.0e-6                 # false-alarm probability of the residual step test, per epoch
+max_slip_repair_gap_s: 60                # re-acquisitions after longer outages stay new arcs

@@ -46,4 +46,14 @@ double twoSidedNormalQuantile(double alpha) {
   return -normalQuantile(0.5 * alpha);
 }
 
+double chiSquareUpperQuantile(int dof, double alpha) {
+  if (dof < 1) throw Error("chi-square quantile: dof must be at least 1, got " + std::to_string(dof));
+  if (dof == 1) {
+    const double z = twoSidedNormalQuantile(alpha);
+    return z * z;
+  }
+  const double k = dof, h = 2.0 / (9.0 * k);
+  return k * std::pow(1.0 - h - normalQuantile(alpha) * std::sqrt(h), 3);
+}
+
 }  // namespace slipguard

@@ -75,26 +75,36 @@ SmootherOptions smootherOptions(const io::SolveConfig& config, double interval) 
   o.minFixedPerEpoch = config.minFixedPerEpoch;
   o.maxFixedSigma = config.maxFixedSigmaM;
   o.maxIterations = config.maxIterations;
+  o.slips.enabled = config.slipRepair;
+  o.slips.steps.falseAlarm = config.slipFalseAlarm;
+  o.slips.maxRepairGapS = config.maxSlipRepairGapSeconds;
   return o;
 }
 
-SmootherResult runBatchSmoother(SessionProblem& problem, const SmootherOptions& options,
-                                const io::ProgressFn& progress) {
+SmootherResult runBatchSmoother(Session& session, std::unique_ptr<SessionProblem>& problemPtr,
+                                const SmootherOptions& options, const io::ProgressFn& progress) {
   SmootherResult result;
-  problem.setRobust(false);
-  result.stages.push_back(runStage(problem, "float", options.maxIterations, progress));
+  const auto built = std::chrono::steady_clock::now();
+  problemPtr = std::make_unique<SessionProblem>(session, options.problem);
+  result.buildSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - built).count();
+  problemPtr->setRobust(false);
+  result.stages.push_back(runStage(*problemPtr, "float", options.maxIterations, progress));
   // The IMU intervals were integrated with the alignment's bias; once the float solution has
   // estimated the biases, those that moved far are integrated again (and once more after the
   // robust stage, which can move them again).
-  result.repreintegrated += problem.repreintegrate();
-  problem.setRobust(true);
-  result.stages.push_back(runStage(problem, "float_robust", options.maxIterations, progress));
-  if (problem.hasImu()) {
-    const int again = problem.repreintegrate();
+  result.repreintegrated += problemPtr->repreintegrate();
+  problemPtr->setRobust(true);
+  result.stages.push_back(runStage(*problemPtr, "float_robust", options.maxIterations, progress));
+  if (problemPtr->hasImu()) {
+    const int again = problemPtr->repreintegrate();
     result.repreintegrated += again;
-    if (again > 0) result.stages.push_back(runStage(problem, "float_robust_reintegrated", options.maxIterations, progress));
+    if (again > 0) result.stages.push_back(runStage(*problemPtr, "float_robust_reintegrated", options.maxIterations, progress));
   }
+  result.slips = runSlipStage(session, problemPtr, options.problem, options.slips, [&](SessionProblem& p, const std::string& name) {
+    result.stages.push_back(runStage(p, name, options.maxIterations, progress));
+  });
 
+  SessionProblem& problem = *problemPtr;
   result.fixing = resolveBatchAmbiguities(problem, options.resolution);
   if (result.fixing.fixed) {
     holdFixedAmbiguities(problem, result.fixing);

@@ -11,9 +11,13 @@
 #include "factors/prior_factor.h"
 #include "factors/white_noise_acceleration_factor.h"
 #include "slipguard/core/earth.h"
+#include "slipguard/core/error.h"
 #include "slipguard/core/frames.h"
 
+#include <algorithm>
 #include <cmath>
+#include <map>
+#include <tuple>
 
 namespace slipguard::graph {
 namespace {
@@ -45,7 +49,8 @@ const char* toString(FactorKind kind) {
   return "?";
 }
 
-SessionProblem::SessionProblem(const Session& session, const SessionProblemOptions& options)
+SessionProblem::SessionProblem(const Session& session, const SessionProblemOptions& options,
+                               const SessionProblem* warmStart)
     : session_(session), options_(options), arcs_(options.maxGapSeconds) {
   codeLoss_ = std::make_unique<ceres::LossFunctionWrapper>(nullptr, ceres::TAKE_OWNERSHIP);
   carrierLoss_ = std::make_unique<ceres::LossFunctionWrapper>(nullptr, ceres::TAKE_OWNERSHIP);
@@ -55,7 +60,10 @@ SessionProblem::SessionProblem(const Session& session, const SessionProblemOptio
   po.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
   po.enable_fast_removal = hasImu();  // re-integrated IMU factors are replaced
   problem_ = std::make_unique<ceres::Problem>(po);
-  initialiseStates();
+  if (warmStart && warmStart->states_.size() != session.epochs.size())
+    throw Error("warm start from a problem of another session (" + std::to_string(warmStart->states_.size()) +
+                " states, " + std::to_string(session.epochs.size()) + " epochs)");
+  initialiseStates(warmStart);
   if (hasImu()) {
     imuFactorOf_.assign(states_.size(), 0);
     preintegrationBias_.assign(states_.size(), ins::ImuBias::Zero());
@@ -69,10 +77,17 @@ SessionProblem::SessionProblem(const Session& session, const SessionProblemOptio
     addInitialStatePriors();
   }
   addAmbiguityPriors();
+  if (warmStart) warmStartArcs(*warmStart);
 }
 
-void SessionProblem::initialiseStates() {
+void SessionProblem::initialiseStates(const SessionProblem* warmStart) {
   const auto& epochs = session_.epochs;
+  if (warmStart) {
+    states_ = warmStart->states_;
+    alignment_ = warmStart->alignment_;
+    bodyRate_ = warmStart->bodyRate_;
+    return;
+  }
   states_.resize(epochs.size());
   for (std::size_t k = 0; k < epochs.size(); ++k) {
     NavState& s = states_[k];
@@ -222,13 +237,14 @@ void SessionProblem::addInitialStatePriors() {
   FactorRecord record;
   record.kind = FactorKind::StatePrior;
   record.epoch = 0;
-  const Eigen::Quaterniond q(Eigen::Map<const Eigen::Vector4d>(s.attitude));
+  // Centred on the alignment (not the state, which a warm start has already moved).
+  const Eigen::Quaterniond& q = alignment_.attitude.front();
   record.block =
       problem_->AddResidualBlock(factors::AttitudePriorFactor::Create(q, options_.initialAttitudeSigma), nullptr, s.attitude);
   factors_.push_back(record);
   Eigen::Matrix<double, 6, 1> sigma;
   sigma << Eigen::Vector3d::Constant(options_.initialGyroBiasSigma), Eigen::Vector3d::Constant(options_.initialAccelBiasSigma);
-  const Eigen::VectorXd mean = Eigen::Map<const Eigen::Matrix<double, 6, 1>>(s.bias);
+  const Eigen::VectorXd mean = alignment_.bias;
   record.block = problem_->AddResidualBlock(
       new factors::PriorFactor(mean, Eigen::MatrixXd(sigma.cwiseInverse().asDiagonal())), nullptr, s.bias);
   factors_.push_back(record);
@@ -285,6 +301,30 @@ void SessionProblem::addAmbiguityPriors() {
     sqrtInformation << 1.0 / options_.ambiguityPriorSigma;
     record.block = problem_->AddResidualBlock(new factors::PriorFactor(mean, sqrtInformation), nullptr, &arc.value);
     factors_.push_back(record);
+  }
+}
+
+void SessionProblem::warmStartArcs(const SessionProblem& from) {
+  std::map<std::tuple<gnss::SatId, std::string, int>, double> valueAt;
+  for (const auto& arc : from.arcs_) valueAt[{arc.sat, arc.code, arc.firstEpoch}] = arc.value;
+  std::vector<int> fresh;
+  for (auto& arc : arcs_) {
+    const auto it = valueAt.find({arc.sat, arc.code, arc.firstEpoch});
+    if (it != valueAt.end()) arc.value = it->second;
+    else fresh.push_back(arc.id);
+  }
+  // A split-off arc: its phase-minus-code start may be cycles off, while the other arcs and the
+  // states are already right: the value that centres its carrier residuals is far closer.
+  for (const int id : fresh) {
+    std::vector<double> shifts;
+    for (const auto& f : factors_) {
+      if (f.kind != FactorKind::Carrier || (f.arc != id && f.refArc != id) || f.arc == f.refArc) continue;
+      const double r = evaluate(f).residual / arcs_[id].wavelength;  // cycles, predicted - observed
+      shifts.push_back(f.arc == id ? -r : r);
+    }
+    if (shifts.empty()) continue;
+    std::nth_element(shifts.begin(), shifts.begin() + static_cast<std::ptrdiff_t>(shifts.size() / 2), shifts.end());
+    arcs_[id].value += shifts[shifts.size() / 2];
   }
 }
 

@@ -5,6 +5,7 @@
 #include "slipguard/io/atomic_file.h"
 #include "slipguard/io/pos_file.h"
 
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <map>
@@ -105,6 +106,25 @@ void writeResidualsCsv(std::ostream& out, const SessionProblem& problem) {
   }
 }
 
+void writeSlipsCsv(std::ostream& out, const SlipStageResult& slips) {
+  // DESIGN.md's columns, then the jump's sigma (the float jump alone does not say how sure it is)
+  // and whether the repair set a tunnel cluster's common shift (graph/arc_jumps.h).
+  out << "gpst,sat,signal,detector,statistic,threshold,float_jump_cycles,repaired_cycles,status,jump_sigma_cycles,"
+         "common_shift\n";
+  char buf[160];
+  for (const auto& d : slips.decisions) {
+    out << d.time.toString() << ',' << d.sat.toString() << ',' << d.signal << ',' << d.detector << ',';
+    std::snprintf(buf, sizeof buf, "%.4g,%.4g,", d.statistic, d.threshold);
+    out << buf;
+    if (std::isfinite(d.floatJumpCycles)) out << fmt("%.4f", d.floatJumpCycles);
+    out << ',';
+    if (d.repairedCycles) out << *d.repairedCycles;
+    out << ',' << d.status << ',';
+    if (std::isfinite(d.jumpSigmaCycles)) out << fmt("%.4f", d.jumpSigmaCycles);
+    out << ',' << (d.commonShift ? 1 : 0) << '\n';
+  }
+}
+
 void writeAmbiguitiesCsv(std::ostream& out, const SessionProblem& problem, const AmbiguityFixing& fixing) {
   out << "arc,sat,signal,base_signal,first_gpst,last_gpst,epochs,start,ref_arc,float_dd_cycles,sigma_cycles,"
          "fixed_dd_cycles\n";
@@ -193,6 +213,22 @@ io::JsonObject solveSummary(const Session& session, const SessionProblem& proble
       .add("arc_starts", starts)
       .add("ambiguity_resolution", fixing)
       .add("outliers_down_weighted", result.outliersDownWeighted)
+      .add("slips", io::JsonObject()
+                        .add("enabled", config.slipRepair)
+                        .add("decisions", result.slips.decisions.size())
+                        .add("repaired", result.slips.repaired)
+                        .add("new_arcs", result.slips.newArcs)
+                        .add("rejected", result.slips.rejected)
+                        .add("detection_rounds", result.slips.rounds)
+                        .add("rebuilds", result.slips.rebuilds)
+                        .add("jumps_tested", result.slips.validation.tested)
+                        .add("jumps_validated", result.slips.validation.validated)
+                        .add("epochs_failing_model_test", result.slips.validation.epochsFailingModelTest)
+                        .add("validation_ratio", result.slips.validation.ratio)
+                        .add("validation_success_rate", result.slips.validation.successRate)
+                        .add("validation_reason", result.slips.validation.reason)
+                        .add("cost_check_passed", result.slips.costCheckPassed)
+                        .add("seconds", result.slips.seconds))
       .add("solver", stages)
       .add("timings", timing)
       .add("warnings", warningCounts);
@@ -232,13 +268,14 @@ void writeSolveOutputs(const SessionProblem& problem, const SmootherResult& resu
   const std::filesystem::path dir(config.outputDir);
   io::AtomicFile pos((dir / "solution.pos").string()), states((dir / "states.csv").string()),
       residuals((dir / "residuals.csv").string()), ambiguities((dir / "ambiguities.csv").string()),
-      summary((dir / "summary.json").string());
+      slips((dir / "slips.csv").string()), summary((dir / "summary.json").string());
   writeSolutionPos(pos.stream(), result, config);
   writeStatesCsv(states.stream(), result);
   writeResidualsCsv(residuals.stream(), problem);
   writeAmbiguitiesCsv(ambiguities.stream(), problem, result.fixing);
+  writeSlipsCsv(slips.stream(), result.slips);
   summary.stream() << solveSummary(problem.session(), problem, result, config, timings, warnings).str() << "\n";
-  for (io::AtomicFile* file : {&pos, &states, &residuals, &ambiguities, &summary}) file->commit();
+  for (io::AtomicFile* file : {&pos, &states, &residuals, &ambiguities, &slips, &summary}) file->commit();
 }
 
 }  // namespace slipguard::graph

@@ -78,12 +78,11 @@ SolveRunReport runSolve(const io::SolveConfig& config, WarningLog& warnings, con
   auto t = std::chrono::steady_clock::now();
   SmootherOptions options = smootherOptions(config, session.interval);
   if (imu) options.problem.imu = &*imu;
-  SessionProblem problem(session, options.problem);
-  timings.buildSeconds = since(t);
-
-  t = std::chrono::steady_clock::now();
-  const SmootherResult result = runBatchSmoother(problem, options, progress);
-  timings.solveSeconds = since(t);
+  std::unique_ptr<SessionProblem> problemPtr;
+  const SmootherResult result = runBatchSmoother(session, problemPtr, options, progress);
+  timings.buildSeconds = result.buildSeconds;
+  timings.solveSeconds = since(t) - result.buildSeconds;
+  SessionProblem& problem = *problemPtr;
   if (!result.converged) warnings.warn("solve", "the solver did not converge in every stage (see summary.json)");
   if (!result.covarianceComputed)
     warnings.warn("solve", "the position covariance could not be computed: sigmas are 0 and no epoch is called fixed");

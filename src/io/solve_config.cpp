@@ -50,7 +50,7 @@ SolveConfig readSolveConfig(const std::string& path) {
       "window_s", "systems", "frequencies", "elevation_mask_deg", "output_dir", "code_sigma_m", "carrier_sigma_m",
       "doppler_sigma_mps", "motion_q_horizontal", "motion_q_vertical", "max_gap_s", "ratio_threshold",
       "min_success_rate", "min_fixed_ambiguities", "min_fixed_per_epoch", "max_fixed_sigma_m", "max_iterations",
-      "max_imu_bridge_s"};
+      "max_imu_bridge_s", "slip_repair", "slip_false_alarm", "max_slip_repair_gap_s"};
   for (const auto& kv : root) {
     const std::string key = kv.first.as<std::string>();
     if (!known.count(key)) throw Error("unknown key '" + key + "'", path, lineOf(kv.first));
@@ -148,6 +148,19 @@ SolveConfig readSolveConfig(const std::string& path) {
     c.maxImuBridgeSeconds = yamlDouble(root, "max_imu_bridge_s", path);
     if (!(c.maxImuBridgeSeconds >= 0))
       throw Error("'max_imu_bridge_s': must be 0 (no IMU-only states) or more", path, lineOf(root["max_imu_bridge_s"]));
+  }
+  if (const YAML::Node n = root["slip_repair"]) {
+    if (!n.IsScalar() || (n.Scalar() != "true" && n.Scalar() != "false"))
+      throw Error("'slip_repair': expected true or false", path, lineOf(n));
+    c.slipRepair = n.Scalar() == "true";
+  }
+  c.slipFalseAlarm = positive(root, "slip_false_alarm", path, c.slipFalseAlarm);
+  if (c.slipFalseAlarm >= 0.5) throw Error("'slip_false_alarm': must be below 0.5", path, lineOf(root["slip_false_alarm"]));
+  if (root["max_slip_repair_gap_s"]) {
+    c.maxSlipRepairGapSeconds = yamlDouble(root, "max_slip_repair_gap_s", path);
+    if (!(c.maxSlipRepairGapSeconds >= 0))
+      throw Error("'max_slip_repair_gap_s': must be 0 (no re-acquisition repaired) or more", path,
+                  lineOf(root["max_slip_repair_gap_s"]));
   }
   return c;
 }

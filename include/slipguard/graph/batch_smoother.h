@@ -2,6 +2,8 @@
 // The batch smoother (`mode: batch`): the whole session as one problem.
 //   1. float solve, plain least squares from the SPP states and phase-minus-code ambiguities;
 //   2. float solve again with the robust losses (code Huber, carrier Cauchy), from there;
+//   2b. the slip stage (slip_stage.h): slips found in the residuals and the flagged breaks
+//      repaired or kept as new arcs; the problem is rebuilt on the repaired carriers;
 //   3. integer resolution of the DD ambiguities with the batch's marginal covariance;
 //   4. the fixed DDs held, the problem re-solved;
 //   5. per epoch: fixed (Q=1) where held carrier DDs of more than `minFixedPerEpoch` satellites
@@ -14,10 +16,12 @@
 #include "slipguard/core/warnings.h"
 #include "slipguard/graph/ambiguity_fixing.h"
 #include "slipguard/graph/session_problem.h"
+#include "slipguard/graph/slip_stage.h"
 #include "slipguard/io/solve_config.h"
 
 #include <Eigen/Core>
 
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -55,12 +59,15 @@ struct SmootherResult {
   bool covarianceComputed = true;  // the positions' marginal covariance (else no epoch is fixed)
   std::size_t outliersDownWeighted = 0;  // code/carrier/Doppler factors with robust weight < 0.5
   double covarianceSeconds = 0;
+  double buildSeconds = 0;  // building the first problem (the slip stage's rebuilds are in its own time)
   int repreintegrated = 0;  // IMU intervals integrated again at a new bias
   bool imu = false;         // the states carry attitude and biases
+  SlipStageResult slips;
 };
 
 struct SmootherOptions {
   SessionProblemOptions problem;
+  SlipStageOptions slips;
   gnss::AmbiguityResolutionOptions resolution;
   int minFixedPerEpoch = 4;
   double fixedResidualLimit = 4.0;  // sigmas
@@ -76,8 +83,9 @@ EpochCounts countEpochs(const std::vector<EpochSolution>& epochs);
 
 SmootherOptions smootherOptions(const io::SolveConfig& config, double interval);
 
-/// Runs steps 1-5 on `problem` (which keeps the final state, for the residual dump).
-SmootherResult runBatchSmoother(SessionProblem& problem, const SmootherOptions& options,
-                                const io::ProgressFn& progress = {});
+/// Runs steps 1-5 on `session`: builds `problem` (which keeps the final state, for the residual
+/// dump); the slip stage edits the session's carriers (repairs) and rebuilds the problem.
+SmootherResult runBatchSmoother(Session& session, std::unique_ptr<SessionProblem>& problem,
+                                const SmootherOptions& options, const io::ProgressFn& progress = {});
 
 }  // namespace slipguard::graph

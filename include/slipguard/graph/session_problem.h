@@ -81,7 +81,12 @@ struct FactorResidual {
 
 class SessionProblem {
  public:
-  SessionProblem(const Session& session, const SessionProblemOptions& options);
+  /// `warmStart` (optional): a solved problem of the same session's epochs whose states and
+  /// arc values start this one (the slip stage rebuilds the problem after it splits or merges
+  /// arcs): states are copied (and IMU intervals integrated at its biases); an arc that starts
+  /// at the same epoch as one of its arcs takes that value, a new arc (split off) the value that
+  /// zeroes the median of its carrier residuals.
+  SessionProblem(const Session& session, const SessionProblemOptions& options, const SessionProblem* warmStart = nullptr);
   SessionProblem(const SessionProblem&) = delete;
   SessionProblem& operator=(const SessionProblem&) = delete;
 
@@ -119,7 +124,8 @@ class SessionProblem {
   bool robust() const { return robust_; }
 
  private:
-  void initialiseStates();
+  void initialiseStates(const SessionProblem* warmStart);
+  void warmStartArcs(const SessionProblem& from);
   void addEpochFactors(int k);
   void addMotionFactor(int k);
   void addImuFactors(int k);

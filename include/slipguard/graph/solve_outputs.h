@@ -7,6 +7,8 @@
 //   residuals.csv    every factor: residual (own units), sigma, normalised, robust weight, arc;
 //   ambiguities.csv  every arc: satellite, signal, span, how it started, its reference, the
 //                    float DD and its sigma, the fixed integer (empty when float);
+//   slips.csv        one row per slip decision (slip_stage.h): time, satellite, signal, detector,
+//                    its statistic and threshold, the float jump and its sigma, the repair, status;
 //   summary.json     counts, fix rate, solver stages, timings, warnings.
 #include "slipguard/core/warnings.h"
 #include "slipguard/graph/batch_smoother.h"
@@ -24,12 +26,13 @@ struct SolveTimings {
 void writeSolutionPos(std::ostream& out, const SmootherResult& result, const io::SolveConfig& config);
 void writeStatesCsv(std::ostream& out, const SmootherResult& result);
 void writeResidualsCsv(std::ostream& out, const SessionProblem& problem);
+void writeSlipsCsv(std::ostream& out, const SlipStageResult& slips);
 void writeAmbiguitiesCsv(std::ostream& out, const SessionProblem& problem, const AmbiguityFixing& fixing);
 io::JsonObject solveSummary(const Session& session, const SessionProblem& problem, const SmootherResult& result,
                             const io::SolveConfig& config, const SolveTimings& timings, const WarningLog& warnings);
 
-/// All five into `config.outputDir` (created if missing): each to its temporary file first, and
-/// renamed only when all five are written, so a failure leaves none of this run's files.
+/// All six into `config.outputDir` (created if missing): each to its temporary file first, and
+/// renamed only when all six are written, so a failure leaves none of this run's files.
 void writeSolveOutputs(const SessionProblem& problem, const SmootherResult& result, const io::SolveConfig& config,
                        const SolveTimings& timings, const WarningLog& warnings);
 

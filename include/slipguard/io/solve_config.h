@@ -42,8 +42,12 @@ struct SolveConfig {
   int minFixedAmbiguities = 4;
   int minFixedPerEpoch = 4;         // an epoch is "fixed" with held DD carriers of more than this many satellites
   double maxFixedSigmaM = 0.05;     // ... and a 3D position sigma of at most this
-  int maxIterations = 200;
-  double maxImuBridgeSeconds = 30.0;  // IMU sessions: GNSS gaps up to this long get IMU-only states          // per solver stage; a stage that needs more is reported as not converged
+  int maxIterations = 200;          // per solver stage; a stage that needs more is reported as not converged
+  double maxImuBridgeSeconds = 30.0;  // IMU sessions: GNSS gaps up to this long get IMU-only states
+  // Slips (graph/slip_stage.h).
+  bool slipRepair = true;           // false: LLI, pre-screen flags and gaps only start new arcs
+  double slipFalseAlarm = 1e-6;     // per tested epoch of the residual step test
+  double maxSlipRepairGapSeconds = 60.0;  // re-acquisitions after longer outages are not repaired
 };
 
 /// Reads and checks a solve configuration; throws slipguard::Error naming the file, the line

@@ -1,0 +1,54 @@
+#pragma once
+// The jump between two consecutive arcs of one satellite and signal (a slip, a loss of lock, a
+// re-acquisition): J = N_after - N_before in cycles, from the solved float problem and its
+// marginal covariance. Where the carrier really jumped by k cycles, J is k plus the float
+// estimation error; where nothing happened, J is 0. The arcs' common shift per system and
+// signal (the SD parameterisation's null space) cancels in J as long as another arc of the
+// group is tracked across the break. Where every arc of a group breaks at one epoch (a tunnel),
+// the jumps' common shift is not observable (its sigma is the ambiguity priors'), but their
+// differences are: they are resolved against the best-determined jump of the cluster (the
+// pivot), which takes its float jump rounded, an arbitrary choice no DD can see -- the repaired
+// ambiguities are continuous in every DD; the pivot's own integer is as good as the code.
+//
+// Validation (resolveArcJumps): the jumps with sigma <= maxSigma go jointly to LAMBDA with the
+// ratio test and the bootstrapping success rate (gnss/ambiguity_resolution.h), wide lane first
+// for the two bands of one satellite breaking at one epoch, partial fixing for the rest: what
+// validates gets its integer; the others stay float (new arcs, fixed later on their own).
+// The ratio test only compares the best integers with the second best; the jumps of one epoch
+// must also fit their integers: (J - k)^T Q^-1 (J - k) within the chi-square quantile of their
+// number at modelFalseAlarm, else that epoch's jumps stay float (a bridge too long for the
+// IMU's error model leaves its jumps biased by more than their sigma).
+#include "slipguard/gnss/ambiguity_resolution.h"
+#include "slipguard/graph/session_problem.h"
+
+#include <map>
+#include <optional>
+#include <vector>
+
+namespace slipguard::graph {
+
+struct ArcJump {
+  int before = -1, after = -1;   // arc ids
+  double floatCycles = 0, sigma = 0;
+  std::optional<long long> integer;  // validated
+  bool commonShift = false;  // a cluster's pivot: its integer is the rounded float (see below)
+};
+
+/// Float jumps and their sigmas from the marginal covariance of the arcs involved; returns the
+/// jumps' joint covariance (cycles^2), nullopt if it cannot be computed (jumps unchanged).
+std::optional<Eigen::MatrixXd> estimateArcJumps(SessionProblem& problem, std::vector<ArcJump>& jumps);
+
+struct ArcJumpValidation {
+  double ratio = 0, successRate = 0;
+  int tested = 0, validated = 0;
+  int epochsFailingModelTest = 0;  // epochs whose validated jumps did not fit their integers
+  double fitOfValidated = 0;       // sum of (J - k)^T Q^-1 (J - k) over the epochs that fit
+  std::string reason;
+};
+
+ArcJumpValidation resolveArcJumps(std::vector<ArcJump>& jumps, const Eigen::MatrixXd& covariance, const AmbiguityArcs& arcs,
+                                  const std::map<char, std::vector<char>>& bands,
+                                  const gnss::AmbiguityResolutionOptions& options, double maxSigma,
+                                  double modelFalseAlarm);
+
+}  // namespace slipguard::graph

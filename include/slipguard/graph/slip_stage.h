@@ -1,0 +1,74 @@
+#pragma once
+// The slip stage of the batch smoother, between the robust float solve and integer fixing.
+//   1. Detect: carrier residual steps of the solved problem (residual_step_screen.h), plus any
+//      candidates handed in (the IMU-predicted innovation test). Candidates are taken strongest
+//      first; one that shares a carrier factor at its epoch with a stronger one waits for the next
+//      round (a slip of a reference satellite shows on every DD against it). Each taken
+//      candidate breaks its arc at its epoch (ArcLink::Break), the problem is rebuilt (warm) and
+//      solved again; up to maxRounds rounds, until no candidate is left.
+//   2. Estimate: every break between two arcs of one satellite and signal -- the candidates of
+//      step 1, the receiver's loss-of-lock flags, the pre-screens' flags and re-acquisitions after
+//      an outage of at most maxRepairGapS -- gets its float jump and sigma (arc_jumps.h).
+//   3. Decide, jointly (LAMBDA, ratio test and success rate): a jump that validates at a non-zero
+//      integer k is `repaired` (the later arc's carriers shifted by -k and the arcs merged), at 0
+//      `rejected` (nothing jumped: the arcs merged as they are); one that does not validate stays
+//      a `new_arc`, float, and is fixed on its own later.
+//   4. Check: the merged problem is solved again; if its cost rose by more than the linear
+//      prediction (half the jumps' fit to their integers, arc_jumps.h) plus half the chi-square
+//      quantile of one degree of freedom per merge at costFalseAlarm, every merge of the stage
+//      is undone (all its decisions become new_arc).
+// Each decision is one row of slips.csv (DESIGN.md).
+#include "slipguard/core/warnings.h"
+#include "slipguard/graph/arc_jumps.h"
+#include "slipguard/graph/residual_step_screen.h"
+#include "slipguard/graph/session_problem.h"
+
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace slipguard::graph {
+
+struct SlipDecisionRecord {
+  GpsTime time;
+  gnss::SatId sat;
+  std::string signal;       // rover carrier code
+  std::string detector;     // residual_step, imu_innovation, lli, geometry_free, ..., gap
+  double statistic = 0, threshold = 0;  // the detector's (lli: 1 and 1; gap: outage s and the gap limit)
+  double floatJumpCycles = std::numeric_limits<double>::quiet_NaN(), jumpSigmaCycles = std::numeric_limits<double>::quiet_NaN();
+  std::optional<long long> repairedCycles;
+  bool commonShift = false;  // its integer set a tunnel cluster's common shift (arc_jumps.h)
+  std::string status;       // repaired | new_arc | rejected
+};
+
+struct SlipStageOptions {
+  bool enabled = true;
+  ResidualStepOptions steps;
+  int maxRounds = 3;
+  double maxRepairGapS = 60.0;  // a re-acquisition after a longer outage is a new arc without a try
+  double maxJumpSigma = 0.25;   // cycles: a jump less well determined is not tried
+  gnss::AmbiguityResolutionOptions validation{3.0, 0.999, 1};
+  double costFalseAlarm = 1e-3;
+};
+
+struct SlipStageResult {
+  std::vector<SlipDecisionRecord> decisions;
+  int rounds = 0, rebuilds = 0;
+  bool costCheckPassed = true;
+  ArcJumpValidation validation;
+  double seconds = 0;
+  std::size_t repaired = 0, newArcs = 0, rejected = 0;
+};
+
+/// Runs a solve of the (rebuilt) problem; the batch smoother records it as a stage.
+using StageSolver = std::function<void(SessionProblem& problem, const std::string& stage)>;
+
+/// Steps 1-4 on `session` and its solved robust `problem`, which is replaced by the rebuilt,
+/// solved one. `extraCandidates` (optional) are computed on `problem` as it comes in.
+SlipStageResult runSlipStage(Session& session, std::unique_ptr<SessionProblem>& problem,
+                             const SessionProblemOptions& problemOptions, const SlipStageOptions& options,
+                             const StageSolver& solve, const std::vector<SlipCandidate>& extraCandidates = {});
+
+}  // namespace slipguard::graph

@@ -1,0 +1,192 @@
+#include "slipguard/graph/slip_stage.h"
+
+#include "slipguard/core/statistics.h"
+#include "slipguard/graph/carrier_edits.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <map>
+#include <set>
+#include <tuple>
+
+namespace slipguard::graph {
+namespace {
+
+struct CandidateInfo {
+  std::string detector;
+  double statistic = 0, threshold = 0;
+};
+using CarrierKey = std::tuple<gnss::SatId, std::string, int>;  // satellite, rover code, epoch
+
+double totalCost(SessionProblem& problem) {
+  double cost = 0;
+  problem.problem().Evaluate(ceres::Problem::EvaluateOptions(), &cost, nullptr, nullptr, nullptr);
+  return cost;
+}
+
+// This round's candidates: strongest first; one on the same arc as a stronger one nearby, or
+// sharing a carrier factor with it at its epoch, waits (a reference's slip shows on every DD).
+std::vector<SlipCandidate> takeCandidates(const SessionProblem& problem, std::vector<SlipCandidate> candidates) {
+  std::stable_sort(candidates.begin(), candidates.end(),
+                   [](const SlipCandidate& a, const SlipCandidate& b) { return a.statistic > b.statistic; });
+  std::set<std::tuple<int, int, int>> paired;  // epoch, lower arc, higher arc
+  for (const auto& f : problem.factors())
+    if (f.kind == FactorKind::Carrier) paired.insert({f.epoch, std::min(f.arc, f.refArc), std::max(f.arc, f.refArc)});
+  std::vector<SlipCandidate> taken;
+  for (const auto& c : candidates) {
+    if (c.epoch <= problem.arcs()[c.arc].firstEpoch) continue;  // the arc already starts there
+    const bool blocked = std::any_of(taken.begin(), taken.end(), [&](const SlipCandidate& t) {
+      if (std::abs(t.epoch - c.epoch) > 1) return false;
+      if (t.arc == c.arc) return true;
+      const int lo = std::min(t.arc, c.arc), hi = std::max(t.arc, c.arc);
+      return paired.count({c.epoch, lo, hi}) > 0 || paired.count({t.epoch, lo, hi}) > 0;
+    });
+    if (!blocked) taken.push_back(c);
+  }
+  return taken;
+}
+
+struct ArcBreak {
+  int before = -1, after = -1;
+  CandidateInfo why;
+  bool tried = false;  // its jump went to validation
+};
+
+// Every break between consecutive arcs of one satellite and signal, with what caused it.
+std::vector<ArcBreak> arcBreaks(const Session& session, const SessionProblem& problem,
+                                const std::map<CarrierKey, CandidateInfo>& candidates, double maxGap,
+                                double maxRepairGap) {
+  std::vector<ArcBreak> out;
+  const auto& states = problem.states();
+  for (const auto& arc : problem.arcs()) {
+    if (arc.previous < 0) continue;
+    const AmbiguityArc& before = problem.arcs()[arc.previous];
+    ArcBreak b{before.id, arc.id, {}, false};
+    const double gap = states[static_cast<std::size_t>(arc.firstEpoch)].time - states[static_cast<std::size_t>(before.lastEpoch)].time;
+    switch (arc.start) {
+      case ArcStart::Split: {
+        const auto it = candidates.find({arc.sat, arc.code, arc.firstEpoch});
+        b.why = it != candidates.end() ? it->second : CandidateInfo{"split", 0, 0};
+        break;
+      }
+      case ArcStart::LossOfLock: b.why = {"lli", 1, 1}; break;
+      case ArcStart::PreScreen:
+        b.why = {arc.detector, 0, 0};
+        for (const auto& c : session.epochs[static_cast<std::size_t>(arc.firstEpoch)].carriers)
+          if (c.sat == arc.sat && c.code == arc.code && c.preScreen) b.why = {c.preScreen->detector, c.preScreen->statistic, c.preScreen->threshold};
+        break;
+      default: b.why = {"gap", gap, maxGap}; break;
+    }
+    b.tried = gap <= maxRepairGap;
+    out.push_back(b);
+  }
+  return out;
+}
+
+}  // namespace
+
+SlipStageResult runSlipStage(Session& session, std::unique_ptr<SessionProblem>& problem,
+                             const SessionProblemOptions& problemOptions, const SlipStageOptions& options,
+                             const StageSolver& solve, const std::vector<SlipCandidate>& extraCandidates) {
+  SlipStageResult result;
+  if (!options.enabled) return result;
+  const auto start = std::chrono::steady_clock::now();
+  auto rebuild = [&](const std::string& stage) {
+    auto next = std::make_unique<SessionProblem>(session, problemOptions, problem.get());
+    next->setRobust(true);
+    problem = std::move(next);
+    solve(*problem, stage);
+    ++result.rebuilds;
+  };
+
+  // 1. Detect and break.
+  std::map<CarrierKey, CandidateInfo> candidates;
+  std::vector<SlipCandidate> pending = extraCandidates;  // their arc ids are the incoming problem's
+  for (int round = 1; round <= options.maxRounds; ++round) {
+    std::vector<SlipCandidate> found = screenResidualSteps(*problem, options.steps);
+    found.insert(found.end(), pending.begin(), pending.end());
+    pending.clear();
+    const std::vector<SlipCandidate> taken = takeCandidates(*problem, found);
+    if (taken.empty()) break;
+    for (const auto& c : taken) {
+      const AmbiguityArc& arc = problem->arcs()[c.arc];
+      if (setArcLink(session, arc.sat, arc.code, c.epoch, ArcLink::Break))
+        candidates[{arc.sat, arc.code, c.epoch}] = {c.detector, c.statistic, c.threshold};
+    }
+    result.rounds = round;
+    rebuild("slip_split_" + std::to_string(round));
+  }
+
+  // 2. Estimate every break's jump; 3. decide jointly.
+  std::vector<ArcBreak> breaks = arcBreaks(session, *problem, candidates, problemOptions.maxGapSeconds, options.maxRepairGapS);
+  std::vector<ArcJump> jumps;
+  std::vector<std::size_t> jumpOf(breaks.size(), SIZE_MAX);
+  for (std::size_t i = 0; i < breaks.size(); ++i)
+    if (breaks[i].tried) {
+      jumpOf[i] = jumps.size();
+      jumps.push_back(ArcJump{breaks[i].before, breaks[i].after, 0, 0, std::nullopt});
+    }
+  if (const auto covariance = estimateArcJumps(*problem, jumps))
+    result.validation = resolveArcJumps(jumps, *covariance, problem->arcs(), session.bands, options.validation, options.maxJumpSigma,
+                                        options.costFalseAlarm);
+  else
+    result.validation.reason = "the arcs' covariance could not be computed";
+
+  const Session beforeMerge = session;  // to undo the merges if the cost check fails
+  const double splitCost = totalCost(*problem);
+  std::map<int, long long> offset;  // per arc: cycles its carriers were shifted by (chained merges)
+  int merges = 0;
+  const auto& states = problem->states();
+  for (std::size_t i = 0; i < breaks.size(); ++i) {
+    const ArcBreak& b = breaks[i];
+    const AmbiguityArc& after = problem->arcs()[b.after];
+    SlipDecisionRecord d;
+    d.time = states[static_cast<std::size_t>(after.firstEpoch)].time;
+    d.sat = after.sat;
+    d.signal = after.code;
+    d.detector = b.why.detector;
+    d.statistic = b.why.statistic;
+    d.threshold = b.why.threshold;
+    d.status = "new_arc";
+    if (jumpOf[i] != SIZE_MAX) {
+      const ArcJump& j = jumps[jumpOf[i]];
+      d.floatJumpCycles = j.floatCycles;
+      d.jumpSigmaCycles = j.sigma;
+      d.commonShift = j.commonShift;
+      if (j.integer) {
+        const long long total = offset[b.before] + *j.integer;
+        offset[b.after] = total;
+        setArcLink(session, after.sat, after.code, after.firstEpoch, ArcLink::Continue);
+        if (total != 0) shiftCarrier(session, after.sat, after.code, after.firstEpoch, after.lastEpoch, -static_cast<double>(total));
+        d.status = *j.integer == 0 ? "rejected" : "repaired";
+        if (*j.integer != 0) d.repairedCycles = *j.integer;
+        ++merges;
+      }
+    }
+    result.decisions.push_back(d);
+  }
+
+  // 4. Merge, solve, check the cost.
+  if (merges > 0) {
+    rebuild("slip_merged");
+    const double rise = totalCost(*problem) - splitCost;
+    // Linearised, the merges raise the cost by F/2 (F the jumps' fit to their integers, itself
+    // about chi-square of `merges` dof); a wrong integer raises it by hundreds (a cycle is tens
+    // of sigmas on every epoch of the arc).
+    const double allowed = 0.5 * (result.validation.fitOfValidated + chiSquareUpperQuantile(merges, options.costFalseAlarm));
+    if (rise > allowed) {
+      result.costCheckPassed = false;
+      session = beforeMerge;
+      for (auto& d : result.decisions)
+        if (d.status != "new_arc") d.status = "new_arc", d.repairedCycles.reset();
+      rebuild("slip_unmerged");
+    }
+  }
+  for (const auto& d : result.decisions)
+    (d.status == "repaired" ? result.repaired : d.status == "rejected" ? result.rejected : result.newArcs)++;
+  result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return result;
+}
+
+}  // namespace slipguard::graph
