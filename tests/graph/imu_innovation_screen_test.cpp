@@ -284,6 +284,9 @@ struct DriveScore {
   int candidates = 0, falseAlarms = 0, innovations = 0, slipFree = 0;
   double rms = 0, beyondThreshold = 0, worst = 0;
   double positionShare = 0, attitudeShare = 0;  // mean share of q on slip-free DDs
+  double medianSigmaCycles = 0;                  // sqrt(q) / lambda on slip-free DDs
+  double carrierResidualRms = 0;                 // normalised DD carrier residuals of the float solve
+  int onPivot = 0, onNewArc = 0;                 // detections of a pivot's slip, on an arc already broken
 };
 
 std::string sizeBin(long cycles) {
@@ -312,11 +315,13 @@ DriveScore scoreDrive(const FloatSolve& s, const std::vector<TruthSlip>& truth, 
     score.injected[bin] = score.testable[bin] = score.detected[bin] = score.exactJump[bin] = 0;
   score.innovations = static_cast<int>(all.size());
   score.candidates = static_cast<int>(found.size());
-  std::set<Key> tested, flagged;
+  std::set<Key> tested, flagged, pivots;
+  std::vector<double> sigmaCycles;
   double sum2 = 0;
   for (const auto& d : all) {
     tested.insert({d.epoch, d.sat, d.code});
     tested.insert({d.epoch, d.pivot, d.code});
+    pivots.insert({d.epoch, d.pivot, d.code});
     if (jumps.count({d.epoch, d.sat, d.code}) || jumps.count({d.epoch, d.pivot, d.code}) || d.arcBreaks ||
         d.pivotArcBreaks)
       continue;
@@ -326,18 +331,33 @@ DriveScore scoreDrive(const FloatSolve& s, const std::vector<TruthSlip>& truth, 
     score.worst = std::max(score.worst, std::abs(n));
     score.positionShare += d.positionVariance / d.variance();
     score.attitudeShare += d.attitudeVariance / d.variance();
+    sigmaCycles.push_back(std::sqrt(d.variance()) / d.wavelength);
     ++score.slipFree;
   }
+  std::nth_element(sigmaCycles.begin(), sigmaCycles.begin() + score.slipFree / 2, sigmaCycles.end());
+  score.medianSigmaCycles = sigmaCycles[static_cast<std::size_t>(score.slipFree / 2)];
+  double carrier2 = 0;
+  int carriers = 0;
+  for (const auto& f : problem.factors()) {
+    if (f.kind != graph::FactorKind::Carrier) continue;
+    const graph::FactorResidual r = problem.evaluate(f);
+    if (r.weight < 0.5) continue;
+    carrier2 += r.normalized * r.normalized;
+    ++carriers;
+  }
+  score.carrierResidualRms = std::sqrt(carrier2 / carriers);
   score.rms = std::sqrt(sum2 / score.slipFree);
   score.beyondThreshold /= score.slipFree;
   score.positionShare /= score.slipFree;
   score.attitudeShare /= score.slipFree;
   std::map<Key, double> jumpOf;
+  std::set<Key> newArc;
   for (const auto& c : found) {
     const graph::AmbiguityArc& arc = problem.arcs()[c.arc];
     const Key key{c.epoch, arc.sat, arc.code};
     flagged.insert(key);
     jumpOf[key] = c.jumpCycles;
+    if (arc.firstEpoch == c.epoch) newArc.insert(key);
     score.falseAlarms += jumps.count(key) == 0;
   }
   for (const auto& t : truth) {
@@ -349,6 +369,8 @@ DriveScore scoreDrive(const FloatSolve& s, const std::vector<TruthSlip>& truth, 
     ++score.testable[bin];
     if (!flagged.count(key)) continue;
     ++score.detected[bin];
+    score.onPivot += pivots.count(key) > 0;
+    score.onNewArc += newArc.count(key) > 0;
     score.exactJump[bin] += std::lround(jumpOf[key]) == t.cycles;
   }
   return score;
@@ -362,7 +384,43 @@ void print(const std::string& name, const DriveScore& s) {
               << " testable, " << s.detected.at(bin) << " detected, " << s.exactJump.at(bin) << " with the exact jump\n";
   std::cout << "  slip-free DDs: " << s.slipFree << ", normalised innovation rms " << s.rms << ", worst " << s.worst
             << ", beyond the threshold " << 100 * s.beyondThreshold << " %; share of q: position " << s.positionShare
-            << ", attitude via the lever arm " << s.attitudeShare << "\n";
+            << ", attitude via the lever arm " << s.attitudeShare << "; median sqrt(q) " << s.medianSigmaCycles
+            << " cycles\n  detections of a pivot's slip " << s.onPivot << ", on an arc the session had already broken "
+            << s.onNewArc << "; float solve's normalised DD carrier residuals rms " << s.carrierResidualRms << "\n";
+}
+
+// Across the GNSS gaps (the 8 s tunnel, the 2 s bridge: every satellite comes back with a new
+// ambiguity), where the IMU carries the state alone: how many DD jumps the innovation gets to
+// the integer, against J_sat - J_pivot of slips_truth.csv.
+struct GapScore {
+  int dds = 0, exact = 0;
+  double rms = 0, positionShare = 0;  // of (d - lambda J) / sqrt(q), and of q
+};
+
+GapScore scoreGaps(const FloatSolve& s, const std::vector<TruthSlip>& truth) {
+  graph::ImuInnovationOptions options;
+  options.maxInterval = 10.0;
+  std::map<std::tuple<GpsTime, gnss::SatId, std::string>, long> jump;
+  for (const auto& t : truth) jump[{t.time, t.sat, t.signal}] += t.cycles;
+  auto jumpOf = [&](const GpsTime& t, const gnss::SatId& sat, const std::string& code) {
+    const auto it = jump.find({t, sat, code});
+    return it == jump.end() ? 0L : it->second;
+  };
+  GapScore g;
+  double sum2 = 0;
+  for (const auto& d : graph::imuInnovations(*s.problem, options)) {
+    const GpsTime t = s.session.epochs[static_cast<std::size_t>(d.epoch)].time;
+    if (t - s.session.epochs[static_cast<std::size_t>(d.previousEpoch)].time < 1.5) continue;
+    const long expected = jumpOf(t, d.sat, d.code) - jumpOf(t, d.pivot, d.code);
+    g.exact += std::lround(d.innovation / d.wavelength) == expected;
+    const double n = (d.innovation - d.wavelength * static_cast<double>(expected)) / std::sqrt(d.variance());
+    sum2 += n * n;
+    g.positionShare += d.positionVariance / d.variance();
+    ++g.dds;
+  }
+  g.rms = std::sqrt(sum2 / g.dds);
+  g.positionShare /= g.dds;
+  return g;
 }
 
 class ImuInnovationDrive : public ::testing::Test {
@@ -376,18 +434,62 @@ class ImuInnovationDrive : public ::testing::Test {
   std::vector<TruthSlip> truth_;
 };
 
-TEST_F(ImuInnovationDrive, ClusterDetectsTheInjectedSlipsWithFewFalseAlarms) {
-  const DriveScore s = scoreDrive(solved(dir_, "[0, 1, 2, 3]"), truth_, {});
-  print("sim_drive_a cluster", s);
-  EXPECT_EQ(s.injected.at("1") + s.injected.at("2") + s.injected.at("3-5") + s.injected.at(">5"), 32);
-  EXPECT_GT(s.slipFree, 5000);
-  EXPECT_NEAR(s.rms, 1.0, 0.5);
+// Every injected slip (24, 32 carriers, 8 of them inside an arc the session kept open) is
+// detected with its exact jump, by the cluster as by one MPU6050: at 1 s the IMU's share of q is
+// 0.2 % (cluster) / 0.7 % (IMU 0), the carrier noise is the rest, and a 1-cycle slip is ~15 sigma
+// (median sqrt(q) 0.068 cycles). Measured: 0 false alarms in 16186 DDs at 1e-4 per DD.
+// Normalised innovation rms 0.544 on slip-free DDs, the same as the float solve's normalised
+// carrier residuals (0.543): the configured carrier sigma (3 mm + 3 mm / sin el) is ~1.8x the
+// simulator's, and q inherits that; the IMU part of q is not what makes it small.
+void expectAllDetected(const DriveScore& s) {
+  const std::map<std::string, int> injected{{"1", 13}, {"2", 2}, {"3-5", 9}, {">5", 8}};
+  for (const auto& [bin, n] : injected) {
+    EXPECT_EQ(s.injected.at(bin), n) << bin;
+    EXPECT_EQ(s.testable.at(bin), n) << bin;
+    EXPECT_EQ(s.detected.at(bin), n) << bin;
+    EXPECT_EQ(s.exactJump.at(bin), n) << bin;
+  }
+  EXPECT_EQ(s.onPivot, 1);    // attributed to the pivot, not to the DDs of its set
+  EXPECT_EQ(s.onNewArc, 24);  // LLI or geometry-free had already broken the arc
+  EXPECT_LE(s.falseAlarms, 1);
+  EXPECT_GT(s.slipFree, 16000);
+  EXPECT_NEAR(s.rms, 0.544, 0.05);
+  EXPECT_NEAR(s.rms, s.carrierResidualRms, 0.03);
+  EXPECT_LT(s.worst, 3.0);
+  EXPECT_LT(s.attitudeShare, 1e-4);  // the attitude through the 0.1 m lever arm does not matter
 }
 
-TEST_F(ImuInnovationDrive, OneImu) {
+TEST_F(ImuInnovationDrive, ClusterDetectsEveryInjectedSlipWithItsJump) {
+  const DriveScore s = scoreDrive(solved(dir_, "[0, 1, 2, 3]"), truth_, {});
+  print("sim_drive_a cluster", s);
+  expectAllDetected(s);
+  EXPECT_NEAR(s.positionShare, 0.002, 0.001);
+}
+
+TEST_F(ImuInnovationDrive, OneImuDetectsEveryInjectedSlipWithItsJump) {
   const DriveScore s = scoreDrive(solved(dir_, "[0]"), truth_, {});
   print("sim_drive_a IMU 0", s);
-  EXPECT_NEAR(s.rms, 1.0, 0.5);
+  expectAllDetected(s);
+  EXPECT_NEAR(s.positionShare, 0.0069, 0.002);
+}
+
+// Measured: 94 DDs across the gaps, all 94 jumps exact with either; the IMU's share of q is
+// 0.35 (cluster) vs 0.51 (IMU 0); the normalised innovation less the true jump has rms 0.56 /
+// 0.50: the preintegration covariance is wide for what the smoothed states leave (as
+// solve_imu_test's gap test measures: errors ~0.23 of the error model's sigma). The solved state
+// before a gap is smoothed with the data after it, so this is not a pure prediction.
+TEST_F(ImuInnovationDrive, AcrossTheGnssGapsBothGetEveryJumpToTheInteger) {
+  const GapScore cluster = scoreGaps(solved(dir_, "[0, 1, 2, 3]"), truth_);
+  const GapScore single = scoreGaps(solved(dir_, "[0]"), truth_);
+  for (const auto& [name, g] : {std::pair<std::string, GapScore>{"cluster", cluster}, {"IMU 0", single}}) {
+    std::cout << name << " across the gaps: " << g.dds << " DDs, " << g.exact << " jumps exact, rms of the normalised "
+              << "innovation less the true jump " << g.rms << ", position share of q " << g.positionShare << "\n";
+    EXPECT_EQ(g.dds, 94) << name;
+    EXPECT_EQ(g.exact, g.dds) << name;
+    EXPECT_LT(g.rms, 0.7) << name;
+  }
+  EXPECT_NEAR(cluster.positionShare, 0.35, 0.05);
+  EXPECT_NEAR(single.positionShare, 0.51, 0.05);
 }
 
 }  // namespace
