@@ -46,7 +46,9 @@ struct Jump {
   bool lli;
 };
 
-graph::Session staticSession(const StaticScene& s, const std::vector<Jump>& jumps, int epochs) {
+// Satellite 5 rises at `risesAt` and is the set's reference from then on (it has no carrier
+// at the epoch before: the test falls back to another pivot there).
+graph::Session staticSession(const StaticScene& s, const std::vector<Jump>& jumps, int epochs, int risesAt) {
   graph::Session session;
   session.basePosition = s.base;
   session.bands['G'] = {'1'};
@@ -57,9 +59,13 @@ graph::Session staticSession(const StaticScene& s, const std::vector<Jump>& jump
     e.sppValid = e.velocityValid = true;
     e.sppPosition = antenna;
     const double clock = 0.37 * k + 0.05 * k * k;  // the receivers' clock difference drifts (m)
-    Eigen::VectorXd sdVariance(static_cast<Eigen::Index>(s.sats.size()));
+    std::vector<std::size_t> present;              // reference first
+    if (k >= risesAt) present.push_back(5);
+    for (std::size_t i = 0; i < 5; ++i) present.push_back(i);
     std::vector<double> sdMetres;
-    for (std::size_t i = 0; i < s.sats.size(); ++i) {
+    Eigen::VectorXd sdVariance(static_cast<Eigen::Index>(present.size()));
+    for (std::size_t m = 0; m < present.size(); ++m) {
+      const std::size_t i = present[m];
       graph::SatelliteGeometry g;
       g.roverSat = s.satPositions[i];
       g.baseRange = factors::sagnacRange(g.roverSat, s.base.data());
@@ -82,16 +88,16 @@ graph::Session staticSession(const StaticScene& s, const std::vector<Jump>& jump
       c.lossOfLock = lli;
       e.carriers.push_back(c);
       sdMetres.push_back(s.wavelength * c.phaseCycles);
-      sdVariance[static_cast<Eigen::Index>(i)] = 2.0 * gnss::elevationVariance(0.003, 0.003, g.elevation);
+      sdVariance[static_cast<Eigen::Index>(m)] = 2.0 * gnss::elevationVariance(0.003, 0.003, g.elevation);
     }
     gnss::DoubleDifferenceSet set;
     set.code = set.baseCode = "L1C";
-    set.reference = s.sats[0];
+    set.reference = s.sats[present[0]];
     set.wavelength = s.wavelength;
-    const Eigen::Index n = static_cast<Eigen::Index>(s.sats.size()) - 1;
+    const Eigen::Index n = static_cast<Eigen::Index>(present.size()) - 1;
     set.values.resize(n), set.metres.resize(n);
     for (Eigen::Index i = 0; i < n; ++i) {
-      set.sats.push_back(s.sats[static_cast<std::size_t>(i) + 1]);
+      set.sats.push_back(s.sats[present[static_cast<std::size_t>(i) + 1]]);
       set.metres[i] = sdMetres[static_cast<std::size_t>(i) + 1] - sdMetres[0];
       set.values[i] = set.metres[i] / s.wavelength;
     }
@@ -127,8 +133,9 @@ StaticScene staticScene() {
   const Geodetic site{35.0 * constants::kDegToRad, 137.0 * constants::kDegToRad, 50.0};
   s.imuPosition = geodeticToEcef(site);
   s.base = enuToEcef(Eigen::Vector3d(800.0, -300.0, 5.0), s.imuPosition);
-  const double enu[5][3] = {{0.1, 0.2, 1.0}, {1.0, 0.3, 0.8}, {-0.8, 0.7, 0.5}, {0.2, -1.0, 0.6}, {-0.6, -0.6, 0.4}};
-  for (int i = 0; i < 5; ++i) {
+  const double enu[6][3] = {{0.1, 0.2, 1.0}, {1.0, 0.3, 0.8}, {-0.8, 0.7, 0.5},
+                            {0.2, -1.0, 0.6}, {-0.6, -0.6, 0.4}, {0.05, -0.05, 1.0}};
+  for (int i = 0; i < 6; ++i) {
     s.sats.push_back(gnss::SatId{gnss::GnssSystem::Gps, 3 + 4 * i});
     const Eigen::Vector3d dir = Eigen::Vector3d(enu[i][0], enu[i][1], enu[i][2]).normalized();
     s.satPositions.push_back(enuToEcef(2.02e7 * dir, s.imuPosition));
@@ -139,8 +146,9 @@ StaticScene staticScene() {
 TEST(ImuInnovationScreen, StaticSceneFindsEachSlipOnItsOwnSatelliteAndTheReferenceSlipOnTheReference) {
   const StaticScene scene = staticScene();
   // +3 cycles on satellite 2 at epoch 4; -2 on the reference at epoch 7; +5 with LLI on
-  // satellite 3 at epoch 6 (its arc already breaks there: reported on the new arc).
-  const graph::Session session = staticSession(scene, {{4, 2, 3.0, false}, {7, 0, -2.0, false}, {6, 3, 5.0, true}}, 10);
+  // satellite 3 at epoch 6 (its arc already breaks there: reported on the new arc). Satellite 5
+  // rises at epoch 8 as the new reference: there the pivot is satellite 0 (the highest paired).
+  const graph::Session session = staticSession(scene, {{4, 2, 3.0, false}, {7, 0, -2.0, false}, {6, 3, 5.0, true}}, 10, 8);
   const graph::ImuSession imu = staticImu(scene, 9.0);
   graph::SessionProblemOptions options;
   options.imu = &imu;
@@ -153,9 +161,9 @@ TEST(ImuInnovationScreen, StaticSceneFindsEachSlipOnItsOwnSatelliteAndTheReferen
   }
   const graph::ImuInnovationOptions screen;
   const std::vector<ImuInnovation> all = graph::imuInnovations(problem, screen);
-  ASSERT_EQ(all.size(), 9u * 4u);  // every epoch pair, four DDs against the reference
+  ASSERT_EQ(all.size(), 9u * 4u + 1u);  // every epoch pair, four DDs (five at epoch 9)
   for (const auto& d : all) {
-    EXPECT_EQ(d.pivot, scene.sats[0]);
+    EXPECT_EQ(d.pivot, scene.sats[d.epoch == 9 ? 5 : 0]) << "epoch " << d.epoch;
     EXPECT_GT(d.positionVariance, 0.0);
     const bool slipped = d.epoch == 4 || d.epoch == 6 || d.epoch == 7;
     if (!slipped) {
