@@ -89,12 +89,20 @@ std::vector<double> sdVariances(const gnss::DoubleDifferenceSet& set) {
   return out;
 }
 
-void addSetInnovations(const SessionProblem& problem, int j, int k, const gnss::DoubleDifferenceSet& set,
-                       const AntennaPrediction& antenna, const std::vector<std::map<Key, int>>& arcs,
+// The epochs j and k of one pair, with their carriers and arcs by satellite and signal.
+struct EpochPair {
+  int j = -1, k = -1;
+  const SessionEpoch *ej = nullptr, *ek = nullptr;
+  std::map<Key, const CarrierSingleDifference*> carriersJ, carriersK;
+  const std::map<Key, int>*arcsJ = nullptr, *arcsK = nullptr;
+};
+
+void addSetInnovations(const EpochPair& pair, const gnss::DoubleDifferenceSet& set, const AntennaPrediction& antenna,
                        std::vector<ImuInnovation>& out) {
-  const SessionEpoch& ej = problem.session().epochs[static_cast<std::size_t>(j)];
-  const SessionEpoch& ek = problem.session().epochs[static_cast<std::size_t>(k)];
-  const auto carriersJ = carriersOf(ej), carriersK = carriersOf(ek);
+  const SessionEpoch &ej = *pair.ej, &ek = *pair.ek;
+  const auto &carriersJ = pair.carriersJ, &carriersK = pair.carriersK;
+  const auto &arcsJ = *pair.arcsJ, &arcsK = *pair.arcsK;
+  const int j = pair.j, k = pair.k;
   const std::vector<double> variances = sdVariances(set);
   std::vector<SdInnovation> members;  // members[0] is the reference where it has an innovation
   for (std::size_t m = 0; m <= set.size(); ++m) {
@@ -102,15 +110,15 @@ void addSetInnovations(const SessionProblem& problem, int j, int k, const gnss::
     const Key key{sat, set.code};
     const auto ck = carriersK.find(key), cj = carriersJ.find(key);
     const auto gk = ek.geometry.find(sat), gj = ej.geometry.find(sat);
-    const auto ak = arcs[static_cast<std::size_t>(k)].find(key);
+    const auto ak = arcsK.find(key);
     if (ck == carriersK.end() || cj == carriersJ.end() || gk == ek.geometry.end() || gj == ej.geometry.end() ||
-        ak == arcs[static_cast<std::size_t>(k)].end() || cj->second->baseCode != ck->second->baseCode)
+        ak == arcsK.end() || cj->second->baseCode != ck->second->baseCode)
       continue;
-    const auto aj = arcs[static_cast<std::size_t>(j)].find(key);
+    const auto aj = arcsJ.find(key);
     SdInnovation s;
     s.sat = sat;
     s.arc = ak->second;
-    s.arcBreaks = aj == arcs[static_cast<std::size_t>(j)].end() || aj->second != ak->second;
+    s.arcBreaks = aj == arcsJ.end() || aj->second != ak->second;
     s.nu = set.wavelength * (ck->second->phaseCycles - cj->second->phaseCycles) -
            (sdRange(gk->second, antenna.atK) - sdRange(gj->second, antenna.atJ));
     s.variance = variances[m];
@@ -209,9 +217,18 @@ std::vector<ImuInnovation> imuInnovations(const SessionProblem& problem, const I
     previous = k;
     if (!j || epochs[static_cast<std::size_t>(k)].time - epochs[static_cast<std::size_t>(*j)].time > options.maxInterval)
       continue;
+    EpochPair pair;
+    pair.j = *j;
+    pair.k = k;
+    pair.ej = &epochs[static_cast<std::size_t>(*j)];
+    pair.ek = &epochs[static_cast<std::size_t>(k)];
+    pair.carriersJ = carriersOf(*pair.ej);
+    pair.carriersK = carriersOf(*pair.ek);
+    pair.arcsJ = &arcs[static_cast<std::size_t>(*j)];
+    pair.arcsK = &arcs[static_cast<std::size_t>(k)];
     const AntennaPrediction antenna = predictAntenna(problem, *j, k);
-    for (const auto& set : epochs[static_cast<std::size_t>(k)].sets)
-      if (set.observable == gnss::DdObservable::Carrier) addSetInnovations(problem, *j, k, set, antenna, arcs, out);
+    for (const auto& set : pair.ek->sets)
+      if (set.observable == gnss::DdObservable::Carrier) addSetInnovations(pair, set, antenna, out);
   }
   return out;
 }
