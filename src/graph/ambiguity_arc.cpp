@@ -36,6 +36,7 @@ int AmbiguityArcs::observe(const CarrierSingleDifference& carrier, int epoch, co
     arc.start = *start;
     if (*start == ArcStart::PreScreen) arc.detector = carrier.preScreen->detector;
     if (it != open_.end()) arc.previous = it->second.arc;
+    arc.floatOnly = carrier.floatOnly;
     arc.firstEpoch = epoch;
     arcs_.push_back(arc);
     it = open_.insert_or_assign(key, Open{arc.id, epoch, t}).first;

@@ -58,14 +58,19 @@ AmbiguityFixing resolveBatchAmbiguities(SessionProblem& problem, const gnss::Amb
   Components components(n);
   for (const auto& f : problem.factors())
     if (f.kind == FactorKind::Carrier) components.join(f.arc, f.refArc);
-  // Reference of each component: its longest arc.
+  // Reference of each component: its longest arc (that may be fixed). Float-only arcs (half-cycle
+  // slips) link their component as any other but give no DD.
   std::map<int, int> longest;
   for (const auto& arc : arcs) {
+    if (arc.floatOnly) continue;
     const int root = components.find(arc.id);
     const auto it = longest.find(root);
     if (it == longest.end() || arc.epochs > arcs[it->second].epochs) longest[root] = arc.id;
   }
-  for (const auto& arc : arcs) out.refOf[static_cast<std::size_t>(arc.id)] = longest.at(components.find(arc.id));
+  for (const auto& arc : arcs) {
+    const auto it = longest.find(components.find(arc.id));
+    out.refOf[static_cast<std::size_t>(arc.id)] = arc.floatOnly || it == longest.end() ? arc.id : it->second;
+  }
   for (const auto& arc : arcs)
     if (out.refOf[static_cast<std::size_t>(arc.id)] != arc.id)
       out.dds.push_back(DdAmbiguity{arc.id, out.refOf[static_cast<std::size_t>(arc.id)], 0, 0, std::nullopt});

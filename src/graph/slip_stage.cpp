@@ -47,6 +47,12 @@ std::vector<SlipCandidate> takeCandidates(const SessionProblem& problem, std::ve
   return taken;
 }
 
+// A float jump k + 1/2 within z sigma that no integer explains.
+bool isHalfCycle(const ArcJump& j, double z) {
+  const double fraction = std::abs(j.floatCycles - std::round(j.floatCycles));
+  return fraction > z * j.sigma && std::abs(fraction - 0.5) < z * j.sigma;
+}
+
 struct ArcBreak {
   int before = -1, after = -1;
   CandidateInfo why;
@@ -88,7 +94,7 @@ std::vector<ArcBreak> arcBreaks(const Session& session, const SessionProblem& pr
 
 SlipStageResult runSlipStage(Session& session, std::unique_ptr<SessionProblem>& problem,
                              const SessionProblemOptions& problemOptions, const SlipStageOptions& options,
-                             const StageSolver& solve, const std::vector<SlipCandidate>& extraCandidates) {
+                             const StageSolver& solve) {
   SlipStageResult result;
   if (!options.enabled) return result;
   const auto start = std::chrono::steady_clock::now();
@@ -102,7 +108,8 @@ SlipStageResult runSlipStage(Session& session, std::unique_ptr<SessionProblem>& 
 
   // 1. Detect and break.
   std::map<CarrierKey, CandidateInfo> candidates;
-  std::vector<SlipCandidate> pending = extraCandidates;  // their arc ids are the incoming problem's
+  std::vector<SlipCandidate> pending;
+  if (options.imuInnovation && problem->hasImu()) pending = screenImuInnovations(*problem, options.innovation);
   for (int round = 1; round <= options.maxRounds; ++round) {
     std::vector<SlipCandidate> found = screenResidualSteps(*problem, options.steps);
     found.insert(found.end(), pending.begin(), pending.end());
@@ -136,6 +143,7 @@ SlipStageResult runSlipStage(Session& session, std::unique_ptr<SessionProblem>& 
   const Session beforeMerge = session;  // to undo the merges if the cost check fails
   const double splitCost = totalCost(*problem);
   std::map<int, long long> offset;  // per arc: cycles its carriers were shifted by (chained merges)
+  const double halfCycleZ = twoSidedNormalQuantile(options.halfCycleFalseAlarm);
   int merges = 0;
   const auto& states = problem->states();
   for (std::size_t i = 0; i < breaks.size(); ++i) {
@@ -153,7 +161,7 @@ SlipStageResult runSlipStage(Session& session, std::unique_ptr<SessionProblem>& 
       const ArcJump& j = jumps[jumpOf[i]];
       d.floatJumpCycles = j.floatCycles;
       d.jumpSigmaCycles = j.sigma;
-      d.commonShift = j.commonShift;
+      if (j.commonShift) d.note = "common_shift";
       if (j.integer) {
         const long long total = offset[b.before] + *j.integer;
         offset[b.after] = total;
@@ -162,6 +170,11 @@ SlipStageResult runSlipStage(Session& session, std::unique_ptr<SessionProblem>& 
         d.status = *j.integer == 0 ? "rejected" : "repaired";
         if (*j.integer != 0) d.repairedCycles = *j.integer;
         ++merges;
+      } else if (isHalfCycle(j, halfCycleZ)) {
+        d.note = "half_cycle";
+        for (auto& c : session.epochs[static_cast<std::size_t>(after.firstEpoch)].carriers)
+          if (c.sat == after.sat && c.code == after.code) c.floatOnly = true;
+        problem->arcs()[b.after].floatOnly = true;  // (and in every rebuild, from the session)
       }
     }
     result.decisions.push_back(d);

@@ -108,9 +108,10 @@ void writeResidualsCsv(std::ostream& out, const SessionProblem& problem) {
 
 void writeSlipsCsv(std::ostream& out, const SlipStageResult& slips) {
   // DESIGN.md's columns, then the jump's sigma (the float jump alone does not say how sure it is)
-  // and whether the repair set a tunnel cluster's common shift (graph/arc_jumps.h).
+  // and a note: common_shift (the repair set a tunnel cluster's common shift, graph/arc_jumps.h)
+  // or half_cycle (the new arc stays float).
   out << "gpst,sat,signal,detector,statistic,threshold,float_jump_cycles,repaired_cycles,status,jump_sigma_cycles,"
-         "common_shift\n";
+         "note\n";
   char buf[160];
   for (const auto& d : slips.decisions) {
     out << d.time.toString() << ',' << d.sat.toString() << ',' << d.signal << ',' << d.detector << ',';
@@ -121,7 +122,7 @@ void writeSlipsCsv(std::ostream& out, const SlipStageResult& slips) {
     if (d.repairedCycles) out << *d.repairedCycles;
     out << ',' << d.status << ',';
     if (std::isfinite(d.jumpSigmaCycles)) out << fmt("%.4f", d.jumpSigmaCycles);
-    out << ',' << (d.commonShift ? 1 : 0) << '\n';
+    out << ',' << d.note << '\n';
   }
 }
 

@@ -45,7 +45,7 @@ TEST(ChiSquareQuantile, AgreesWithTheTable) {
   const Case cases[] = {{1, 1e-3, 10.828, 1e-4},  {2, 1e-3, 13.816, 0.01},  {5, 0.05, 11.070, 0.005},
                         {10, 1e-3, 29.588, 0.005}, {30, 1e-3, 59.703, 0.003}, {100, 1e-3, 149.449, 0.002}};
   for (const Case& c : cases)
-    EXPECT_NEAR(chiSquareUpperQuantile(c.dof, c.alpha), c.x, c.relative * c.x) << c.dof << " dof, alpha " << c.alpha;
-  EXPECT_THROW(chiSquareUpperQuantile(0, 0.01), slipguard::Error);
-  EXPECT_THROW(chiSquareUpperQuantile(3, 1.0), slipguard::Error);
+    EXPECT_NEAR(slipguard::chiSquareUpperQuantile(c.dof, c.alpha), c.x, c.relative * c.x) << c.dof << " dof, alpha " << c.alpha;
+  EXPECT_THROW(slipguard::chiSquareUpperQuantile(0, 0.01), slipguard::Error);
+  EXPECT_THROW(slipguard::chiSquareUpperQuantile(3, 1.0), slipguard::Error);
 }

@@ -13,6 +13,7 @@ namespace {
 struct DemoRun {
   io::AccuracyScore score;
   graph::SolveRunReport report;
+  io::SlipScore slips;
 };
 
 DemoRun solveDemo(io::SolveConfig config, const std::string& out, const std::vector<io::TruthRecord>& truth,
@@ -23,10 +24,11 @@ DemoRun solveDemo(io::SolveConfig config, const std::string& out, const std::vec
   DemoRun r;
   r.report = graph::runSolve(config, warnings);
   r.score = scoreAgainstTruth(solutionOf(config), truth);
+  r.slips = slipScoreOf(config, std::filesystem::path(config.rover).parent_path().string() + "/slips_truth.csv", config.rover);
   std::cout << "demo drive, " << name << ": " << r.score.epochs << " epochs, fix " << 100.0 * r.score.fixRate
             << " %, wrong " << 100.0 * r.score.wrongFixRate << " %, h rms " << r.score.horizontalRms * 1e3
             << " mm, v rms " << r.score.verticalRms * 1e3 << " mm; " << r.report.fixedAmbiguities << " of "
-            << r.report.ddAmbiguities << " DD ambiguities fixed\n";
+            << r.report.ddAmbiguities << " DD ambiguities fixed; slips " << describe(r.slips) << "\n";
   return r;
 }
 
@@ -74,8 +76,14 @@ TEST(SolveDemoDrive, SmootherWithAndWithoutImuFixesWhereRtklibDoesNot) {
   EXPECT_LT(cluster.score.bridgedHorizontalRms, 0.0060);
   EXPECT_LT(one.score.bridgedHorizontalRms, 0.0100);
   EXPECT_LT(cluster.score.bridgedHorizontalRms, one.score.bridgedHorizontalRms);
-  EXPECT_GE(cluster.report.fixedAmbiguities, 160u);
-  EXPECT_GE(gnss.report.fixedAmbiguities, 160u);
+  // Slips (the demo drive's 41 events, most without LLI): every DD ambiguity left after the
+  // repairs is fixed; measured: cluster 48 DDs, GNSS-only 90 (more re-acquisitions stay new arcs).
+  for (const DemoRun* r : {&cluster, &one, &gnss}) {
+    EXPECT_EQ(r->report.fixedAmbiguities, r->report.ddAmbiguities);
+    EXPECT_EQ(r->slips.detected, r->slips.injected);
+    EXPECT_EQ(r->slips.falseAlarms, 0u);
+  }
+  EXPECT_EQ(cluster.slips.repairedExact, cluster.slips.injected);
 
   // RTKLIB with the demo's own data/rtklib_rtk.conf (G+E+C) and its combined copy, as tools/demo.sh
   // runs it. Measured: forward 62.3 % fixed, 2.2 % of those wrong; combined 84.4 %, 1.6 %.

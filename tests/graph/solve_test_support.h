@@ -2,6 +2,7 @@
 // Runs the batch smoother on a shared data set from a config written into a scratch folder and
 // scores its solution.pos.
 #include "slipguard/core/warnings.h"
+#include "slipguard/gnss/carrier_outages.h"
 #include "slipguard/graph/solve_run.h"
 #include "slipguard/io/pos_file.h"
 #include "slipguard/io/solution_scoring.h"
@@ -10,6 +11,9 @@
 #include "test_support.h"
 
 #include <map>
+#include <set>
+#include <sstream>
+#include <optional>
 #include <string>
 
 namespace slipguard::test {
@@ -58,6 +62,34 @@ inline io::AccuracyScore scoreAgainstTruth(const std::vector<io::PosRecord>& sol
     if (!io::interpolateTruth(truth, t, p)) return std::nullopt;
     return p;
   });
+}
+
+/// The solve's slips.csv scored against a slips_truth.csv, counting only the truth slips on
+/// carriers the solve used (ambiguities.csv: a satellite below the mask or a signal not solved
+/// cannot be detected); re-acquisitions sorted by the outages of `rover` where given.
+inline io::SlipScore slipScoreOf(const io::SolveConfig& config, const std::string& truthCsv, const std::string& rover = "") {
+  std::optional<gnss::CarrierOutages> outages;
+  if (!rover.empty()) outages.emplace(rover);
+  io::OutageLookup outageOf;
+  if (outages) outageOf = [&outages](const io::SlipTruth& s) { return outages->before(s.sat, s.signal, s.time); };
+  std::set<std::pair<std::string, std::string>> used;
+  std::istringstream arcs(readFile(config.outputDir + "/ambiguities.csv"));
+  std::string line;
+  std::getline(arcs, line);  // header: arc,sat,signal,...
+  while (std::getline(arcs, line)) {
+    const auto a = line.find(','), b = line.find(',', a + 1), c = line.find(',', b + 1);
+    used.insert({line.substr(a + 1, b - a - 1), line.substr(b + 1, c - b - 1)});
+  }
+  std::vector<io::SlipTruth> truth;
+  for (const auto& s : io::readSlipsTruthCsv(truthCsv))
+    if (used.count({s.sat, s.signal})) truth.push_back(s);
+  return io::scoreSlips(io::readSlipsCsv(config.outputDir + "/slips.csv"), truth, 0.5, outageOf);
+}
+
+/// "detected d of n, repaired exactly r, false alarms f" for a test's log.
+inline std::string describe(const io::SlipScore& s) {
+  return "detected " + std::to_string(s.detected) + " of " + std::to_string(s.injected) + ", repaired exactly " +
+         std::to_string(s.repairedExact) + ", false alarms " + std::to_string(s.falseAlarms);
 }
 
 }  // namespace slipguard::test

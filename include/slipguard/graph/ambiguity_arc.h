@@ -31,6 +31,7 @@ struct AmbiguityArc {
   ArcStart start = ArcStart::First;
   std::string detector;  // PreScreen: the screen that flagged it ("geometry_free", ...)
   int previous = -1;     // the arc of the same satellite and signal before this one (-1: none)
+  bool floatOnly = false;  // never fixed (its first carrier's floatOnly: a half-cycle slip)
   int firstEpoch = -1, lastEpoch = -1;  // session epoch indices, inclusive
   int epochs = 0;                       // epochs observed
   double value = 0;                     // cycles: the parameter block Ceres estimates

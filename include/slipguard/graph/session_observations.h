@@ -62,6 +62,7 @@ struct CarrierSingleDifference {
   bool lossOfLock = false;     // LLI bit 0 at either receiver
   std::optional<PreScreenFlag> preScreen;  // the first pre-screen that flagged a slip here
   ArcLink link = ArcLink::Auto;
+  bool floatOnly = false;  // the arc starting here stays float (a half-cycle jump: not an integer)
 };
 
 struct SessionEpoch {

@@ -1,7 +1,7 @@
 #pragma once
 // The slip stage of the batch smoother, between the robust float solve and integer fixing.
-//   1. Detect: carrier residual steps of the solved problem (residual_step_screen.h), plus any
-//      candidates handed in (the IMU-predicted innovation test). Candidates are taken strongest
+//   1. Detect: carrier residual steps of the solved problem (residual_step_screen.h) and, in IMU
+//      sessions, the IMU-predicted innovation test (imu_innovation_screen.h). Candidates are taken strongest
 //      first; one that shares a carrier factor at its epoch with a stronger one waits for the next
 //      round (a slip of a reference satellite shows on every DD against it). Each taken
 //      candidate breaks its arc at its epoch (ArcLink::Break), the problem is rebuilt (warm) and
@@ -12,7 +12,9 @@
 //   3. Decide, jointly (LAMBDA, ratio test and success rate): a jump that validates at a non-zero
 //      integer k is `repaired` (the later arc's carriers shifted by -k and the arcs merged), at 0
 //      `rejected` (nothing jumped: the arcs merged as they are); one that does not validate stays
-//      a `new_arc`, float, and is fixed on its own later.
+//      a `new_arc`, float, and is fixed on its own later -- unless its float jump is a half cycle
+//      (k + 1/2 within z sigma and not an integer, z of halfCycleFalseAlarm): a receiver's
+//      half-cycle slip leaves the new arc's ambiguity off the integers, so it stays float.
 //   4. Check: the merged problem is solved again; if its cost rose by more than the linear
 //      prediction (half the jumps' fit to their integers, arc_jumps.h) plus half the chi-square
 //      quantile of one degree of freedom per merge at costFalseAlarm, every merge of the stage
@@ -20,6 +22,7 @@
 // Each decision is one row of slips.csv (DESIGN.md).
 #include "slipguard/core/warnings.h"
 #include "slipguard/graph/arc_jumps.h"
+#include "slipguard/graph/imu_innovation_screen.h"
 #include "slipguard/graph/residual_step_screen.h"
 #include "slipguard/graph/session_problem.h"
 
@@ -39,7 +42,8 @@ struct SlipDecisionRecord {
   double statistic = 0, threshold = 0;  // the detector's (lli: 1 and 1; gap: outage s and the gap limit)
   double floatJumpCycles = std::numeric_limits<double>::quiet_NaN(), jumpSigmaCycles = std::numeric_limits<double>::quiet_NaN();
   std::optional<long long> repairedCycles;
-  bool commonShift = false;  // its integer set a tunnel cluster's common shift (arc_jumps.h)
+  std::string note;          // common_shift: its integer set a tunnel cluster's common shift
+                             // (arc_jumps.h); half_cycle: a float jump k + 1/2 (the new arc stays float)
   std::string status;       // repaired | new_arc | rejected
 };
 
@@ -51,6 +55,9 @@ struct SlipStageOptions {
   double maxJumpSigma = 0.25;   // cycles: a jump less well determined is not tried
   gnss::AmbiguityResolutionOptions validation{3.0, 0.999, 1};
   double costFalseAlarm = 1e-3;
+  double halfCycleFalseAlarm = 1e-3;
+  bool imuInnovation = true;  // IMU sessions: the innovation test's candidates join round 1
+  ImuInnovationOptions innovation;
 };
 
 struct SlipStageResult {
@@ -66,9 +73,9 @@ struct SlipStageResult {
 using StageSolver = std::function<void(SessionProblem& problem, const std::string& stage)>;
 
 /// Steps 1-4 on `session` and its solved robust `problem`, which is replaced by the rebuilt,
-/// solved one. `extraCandidates` (optional) are computed on `problem` as it comes in.
+/// solved one.
 SlipStageResult runSlipStage(Session& session, std::unique_ptr<SessionProblem>& problem,
                              const SessionProblemOptions& problemOptions, const SlipStageOptions& options,
-                             const StageSolver& solve, const std::vector<SlipCandidate>& extraCandidates = {});
+                             const StageSolver& solve);
 
 }  // namespace slipguard::graph
