@@ -82,7 +82,7 @@ std::vector<TestedRow> testedRows(const std::vector<ArcJump>& jumps, const Eigen
 ArcJumpValidation resolveArcJumps(std::vector<ArcJump>& jumps, const Eigen::MatrixXd& covariance, const AmbiguityArcs& arcs,
                                   const std::map<char, std::vector<char>>& bands,
                                   const gnss::AmbiguityResolutionOptions& options, double maxSigma,
-                                  double modelFalseAlarm) {
+                                  double modelFalseAlarm, double jumpSigmaFloor) {
   ArcJumpValidation out;
   std::set<std::size_t> pivots;
   const std::vector<TestedRow> rows = testedRows(jumps, covariance, arcs, maxSigma, pivots);
@@ -140,6 +140,7 @@ ArcJumpValidation resolveArcJumps(std::vector<ArcJump>& jumps, const Eigen::Matr
       e(x) = a(ix) - r.final.integers(static_cast<Eigen::Index>(members[static_cast<std::size_t>(x)]));
       for (Eigen::Index y = 0; y < n; ++y) Qe(x, y) = Q(ix, r.final.fixedIndices[members[static_cast<std::size_t>(y)]]);
     }
+    Qe.diagonal().array() += jumpSigmaFloor * jumpSigmaFloor;
     const double F = e.dot(Qe.ldlt().solve(e));
     if (F <= chiSquareUpperQuantile(static_cast<int>(n), modelFalseAlarm)) {
       out.fitOfValidated += F;

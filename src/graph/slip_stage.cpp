@@ -116,10 +116,17 @@ SlipStageResult runSlipStage(Session& session, std::unique_ptr<SessionProblem>& 
     pending.clear();
     const std::vector<SlipCandidate> taken = takeCandidates(*problem, found);
     if (taken.empty()) break;
+    // A slip usually hits every carrier of the satellite, and where the geometry absorbs most of
+    // it (few satellites, no IMU) only one band's residual may show it: the satellite's other
+    // carriers break there too (a jump of 0 is then rejected at no cost).
     for (const auto& c : taken) {
-      const AmbiguityArc& arc = problem->arcs()[c.arc];
-      if (setArcLink(session, arc.sat, arc.code, c.epoch, ArcLink::Break))
-        candidates[{arc.sat, arc.code, c.epoch}] = {c.detector, c.statistic, c.threshold};
+      const gnss::SatId sat = problem->arcs()[c.arc].sat;
+      for (const auto& arc : problem->arcs()) {
+        if (arc.sat != sat || arc.firstEpoch >= c.epoch || arc.lastEpoch < c.epoch) continue;
+        if (candidates.count({arc.sat, arc.code, c.epoch})) continue;
+        if (setArcLink(session, arc.sat, arc.code, c.epoch, ArcLink::Break))
+          candidates[{arc.sat, arc.code, c.epoch}] = {c.detector, c.statistic, c.threshold};
+      }
     }
     result.rounds = round;
     rebuild("slip_split_" + std::to_string(round));
@@ -136,7 +143,7 @@ SlipStageResult runSlipStage(Session& session, std::unique_ptr<SessionProblem>& 
     }
   if (const auto covariance = estimateArcJumps(*problem, jumps))
     result.validation = resolveArcJumps(jumps, *covariance, problem->arcs(), session.bands, options.validation, options.maxJumpSigma,
-                                        options.costFalseAlarm);
+                                        options.costFalseAlarm, options.jumpSigmaFloor);
   else
     result.validation.reason = "the arcs' covariance could not be computed";
 

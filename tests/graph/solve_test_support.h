@@ -10,6 +10,7 @@
 #include "slipguard/io/truth_file.h"
 #include "test_support.h"
 
+#include <algorithm>
 #include <map>
 #include <set>
 #include <sstream>
@@ -65,24 +66,31 @@ inline io::AccuracyScore scoreAgainstTruth(const std::vector<io::PosRecord>& sol
 }
 
 /// The solve's slips.csv scored against a slips_truth.csv, counting only the truth slips on
-/// carriers the solve used (ambiguities.csv: a satellite below the mask or a signal not solved
-/// cannot be detected); re-acquisitions sorted by the outages of `rover` where given.
+/// carriers the solve used at that time (an arc of ambiguities.csv spans it: a satellite below
+/// the mask or a signal not solved cannot be detected); re-acquisitions sorted by the outages of
+/// `rover` where given.
 inline io::SlipScore slipScoreOf(const io::SolveConfig& config, const std::string& truthCsv, const std::string& rover = "") {
   std::optional<gnss::CarrierOutages> outages;
   if (!rover.empty()) outages.emplace(rover);
   io::OutageLookup outageOf;
   if (outages) outageOf = [&outages](const io::SlipTruth& s) { return outages->before(s.sat, s.signal, s.time); };
-  std::set<std::pair<std::string, std::string>> used;
+  std::multimap<std::pair<std::string, std::string>, std::pair<double, double>> spans;  // (sat, signal) -> arc span
   std::istringstream arcs(readFile(config.outputDir + "/ambiguities.csv"));
   std::string line;
-  std::getline(arcs, line);  // header: arc,sat,signal,...
+  std::getline(arcs, line);  // header: arc,sat,signal,base_signal,first_gpst,last_gpst,...
   while (std::getline(arcs, line)) {
-    const auto a = line.find(','), b = line.find(',', a + 1), c = line.find(',', b + 1);
-    used.insert({line.substr(a + 1, b - a - 1), line.substr(b + 1, c - b - 1)});
+    std::vector<std::string> f;
+    std::stringstream fields(line);
+    for (std::string x; std::getline(fields, x, ',');) f.push_back(x);
+    spans.insert({{f.at(1), f.at(2)}, {std::stod(f.at(4)), std::stod(f.at(5))}});
   }
   std::vector<io::SlipTruth> truth;
-  for (const auto& s : io::readSlipsTruthCsv(truthCsv))
-    if (used.count({s.sat, s.signal})) truth.push_back(s);
+  for (const auto& s : io::readSlipsTruthCsv(truthCsv)) {
+    const auto [from, to] = spans.equal_range({s.sat, s.signal});
+    const double t = s.time.toSeconds();
+    if (std::any_of(from, to, [&](const auto& a) { return a.second.first - 0.5 <= t && t <= a.second.second + 0.5; }))
+      truth.push_back(s);
+  }
   return io::scoreSlips(io::readSlipsCsv(config.outputDir + "/slips.csv"), truth, 0.5, outageOf);
 }
 

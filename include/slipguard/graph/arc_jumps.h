@@ -17,7 +17,10 @@
 // The ratio test only compares the best integers with the second best; the jumps of one epoch
 // must also fit their integers: (J - k)^T Q^-1 (J - k) within the chi-square quantile of their
 // number at modelFalseAlarm, else that epoch's jumps stay float (a bridge too long for the
-// IMU's error model leaves its jumps biased by more than their sigma).
+// IMU's error model leaves its jumps biased by more than their sigma). The test adds
+// jumpSigmaFloor^2 to each jump's variance: the covariance takes carrier noise as white, while
+// real multipath, correlated over minutes, biases each arc's mean by millimetres (nagoya_static:
+// float jumps 4-6 formal sigmas, 0.01-0.04 cycles, off their true integers).
 #include "slipguard/gnss/ambiguity_resolution.h"
 #include "slipguard/graph/session_problem.h"
 
@@ -49,6 +52,6 @@ struct ArcJumpValidation {
 ArcJumpValidation resolveArcJumps(std::vector<ArcJump>& jumps, const Eigen::MatrixXd& covariance, const AmbiguityArcs& arcs,
                                   const std::map<char, std::vector<char>>& bands,
                                   const gnss::AmbiguityResolutionOptions& options, double maxSigma,
-                                  double modelFalseAlarm);
+                                  double modelFalseAlarm, double jumpSigmaFloor);
 
 }  // namespace slipguard::graph

@@ -13,7 +13,8 @@
 // with sigma_s the larger of the model's (the factors' sigmas) and the arc's own scatter (MAD of
 // its first differences / sqrt 2: real carriers are noisier than the model at times). A step is
 // a candidate when |jump| / sigma_jump exceeds the two-sided normal quantile of the false-alarm
-// probability, |jump| >= minCycles (the smallest slip a receiver makes is half a cycle), and it
+// probability, |jump| >= minCycles (the smallest slip a receiver makes is half a cycle, and
+// where few satellites see an epoch the states absorb up to half of it), and it
 // persists: at least minAfter epochs from e on. Of a run of epochs that pass (the windows overlap
 // the slip), the one with the largest first difference |s(e) - s(e-1)| is the slip epoch.
 #include "slipguard/graph/session_problem.h"
@@ -27,7 +28,7 @@ struct ResidualStepOptions {
   int window = 5;             // epochs each side
   int minAfter = 2;           // epochs the step must persist
   double falseAlarm = 1e-6;   // per tested epoch
-  double minCycles = 0.4;
+  double minCycles = 0.25;
 };
 
 /// The residual series of one arc (cycles) at the epochs it is observed, with the model sigma.

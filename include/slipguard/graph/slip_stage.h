@@ -56,6 +56,7 @@ struct SlipStageOptions {
   gnss::AmbiguityResolutionOptions validation{3.0, 0.999, 1};
   double costFalseAlarm = 1e-3;
   double halfCycleFalseAlarm = 1e-3;
+  double jumpSigmaFloor = 0.02;  // cycles, in the model test (arc_jumps.h)
   bool imuInnovation = true;  // IMU sessions: the innovation test's candidates join round 1
   ImuInnovationOptions innovation;
 };
