@@ -110,7 +110,8 @@ TEST(MelbourneWubbenaScreen, AGapStartsANewArc) {
 TEST(MelbourneWubbenaScreen, FalseAlarmsOnModelledNoiseStayNearTheirRate) {
   // White noise of the modelled size on each of the eight undifferenced observations (code and
   // carrier, two bands, two receivers); arcs of 101 epochs (a gap between), so the mean's own
-  // variance matters. 1e5 tests at 1e-3: 100 expected (+- 10).
+  // variance matters. 1e5 tests at 1e-3: 100 expected (+- 10), a little more since a false alarm
+  // restarts the arc at its outlier (measured 121).
   MelbourneWubbenaScreenOptions options;
   options.falseAlarm = 1e-3;
   MelbourneWubbenaScreen screen(options);

@@ -20,7 +20,8 @@
 // |MW - mean| > z sqrt(var + var(mean)), z from the false-alarm probability (two-sided normal).
 // The code noise dominates (~0.3-0.5 wide-lane cycles with 0.3 m code): at 1e-4 a one-cycle
 // wide-lane jump is found only where the code is quieter than that. A flagged value or one after
-// a gap longer than maxGap starts a new arc (no test).
+// a gap longer than maxGap starts a new arc (no test). A false alarm so starts an arc at an
+// outlier, which the next value then fails more often: on white noise 1.2 x the nominal rate.
 #include "slipguard/core/time.h"
 #include "slipguard/gnss/types.h"
 
