@@ -6,8 +6,10 @@
 #include "slipguard/core/frames.h"
 #include "slipguard/gnss/atmosphere.h"
 #include "slipguard/gnss/double_difference_pairing.h"
+#include "slipguard/gnss/doppler_phase_screen.h"
 #include "slipguard/gnss/ephemeris_store.h"
 #include "slipguard/gnss/geometry_free_screen.h"
+#include "slipguard/gnss/melbourne_wubbena_screen.h"
 #include "slipguard/gnss/rinex_nav.h"
 #include "slipguard/gnss/rinex_obs_reader.h"
 
@@ -88,34 +90,82 @@ CarrierSingleDifference carrierOf(const gnss::DoubleDifferenceSet& set, const Sa
   const auto* rc = rover.find(sat)->find("C" + set.code.substr(1));
   const auto* bc = base.find(sat)->find("C" + set.baseCode.substr(1));
   c.codeMetres = rc && bc ? rc->value - bc->value : std::numeric_limits<double>::quiet_NaN();
+  // RINEX 2 files and some receivers give no Doppler: NaN, and the Doppler screen skips it.
+  const auto* rd = rover.find(sat)->find("D" + set.code.substr(1));
+  const auto* bd = base.find(sat)->find("D" + set.baseCode.substr(1));
+  if (rd && bd) c.dopplerHz = rd->value - bd->value;
   return c;
+}
+
+// Records the first screen that flagged a carrier, and counts it.
+void flag(CarrierSingleDifference& c, Session& session, const char* detector, double statistic, double threshold) {
+  if (c.preScreen) return;
+  c.preScreen = PreScreenFlag{detector, statistic, threshold};
+  ++session.preScreenFlags[detector];
+}
+
+// A satellite's carriers and, where it has them, those of its system's first two bands.
+struct SatelliteCarriers {
+  std::vector<CarrierSingleDifference*> all;
+  const CarrierSingleDifference* first = nullptr;
+  const CarrierSingleDifference* second = nullptr;
+};
+
+std::map<SatId, SatelliteCarriers> carriersBySatellite(SessionEpoch& epoch, const Session& session) {
+  std::map<SatId, SatelliteCarriers> bySat;
+  for (auto& c : epoch.carriers) bySat[c.sat].all.push_back(&c);
+  for (auto& [sat, s] : bySat) {
+    const auto& bands = session.bands.at(sat.systemChar());
+    if (bands.size() < 2) continue;
+    for (const auto* c : s.all) {
+      if (c->band == bands[0]) s.first = c;
+      if (c->band == bands[1]) s.second = c;
+    }
+  }
+  return bySat;
 }
 
 // Flags the carriers of every satellite whose geometry-free combination of its first two
 // bands jumped since the previous epoch.
 void screenGeometryFree(SessionEpoch& epoch, Session& session, gnss::GeometryFreeScreen& screen) {
-  std::map<SatId, std::vector<CarrierSingleDifference*>> bySat;
-  for (auto& c : epoch.carriers) bySat[c.sat].push_back(&c);
-  for (auto& [sat, carriers] : bySat) {
-    const auto& bands = session.bands.at(sat.systemChar());
-    if (bands.size() < 2) continue;
-    const CarrierSingleDifference* first = nullptr;
-    const CarrierSingleDifference* second = nullptr;
-    for (const auto* c : carriers) {
-      if (c->band == bands[0]) first = c;
-      if (c->band == bands[1]) second = c;
-    }
+  for (auto& [sat, s] : carriersBySatellite(epoch, session)) {
     const auto g = epoch.geometry.find(sat);
-    if (!first || !second || g == epoch.geometry.end()) continue;
-    const double gf = first->wavelength * first->phaseCycles - second->wavelength * second->phaseCycles;
+    if (!s.first || !s.second || g == epoch.geometry.end()) continue;
+    const double gf = s.first->wavelength * s.first->phaseCycles - s.second->wavelength * s.second->phaseCycles;
     const auto jump = screen.test(sat, epoch.time, gf, g->second.elevation);
     if (jump && jump->slip)
-      for (auto* c : carriers) {
-        if (c->preScreen) continue;
-        c->preScreen = PreScreenFlag{"geometry_free", jump->statistic, jump->threshold};
-        ++session.preScreenFlags["geometry_free"];
-      }
+      for (auto* c : s.all) flag(*c, session, "geometry_free", jump->statistic, jump->threshold);
   }
+}
+
+// Flags the carriers of every satellite whose Melbourne-Wubbena combination of its first two
+// bands left the mean of its arc (both codes needed).
+void screenMelbourneWubbena(SessionEpoch& epoch, Session& session, gnss::MelbourneWubbenaScreen& screen) {
+  for (auto& [sat, s] : carriersBySatellite(epoch, session)) {
+    const auto g = epoch.geometry.find(sat);
+    if (!s.first || !s.second || g == epoch.geometry.end()) continue;
+    if (!std::isfinite(s.first->codeMetres) || !std::isfinite(s.second->codeMetres)) continue;
+    const gnss::DualBandSingleDifference sd{s.first->phaseCycles, s.second->phaseCycles, s.first->codeMetres,
+                                            s.second->codeMetres, s.first->wavelength, s.second->wavelength};
+    const auto jump = screen.test(sat, epoch.time, sd, g->second.elevation);
+    if (jump && jump->slip)
+      for (auto* c : s.all) flag(*c, session, "melbourne_wubbena", jump->statistic, jump->threshold);
+  }
+}
+
+// Flags each carrier whose change since the previous epoch its Doppler does not explain.
+void screenDoppler(SessionEpoch& epoch, Session& session, gnss::DopplerPhaseScreen& screen) {
+  std::vector<gnss::DopplerPhaseSample> samples;
+  std::vector<CarrierSingleDifference*> tested;
+  for (auto& c : epoch.carriers) {
+    const auto g = epoch.geometry.find(c.sat);
+    if (g == epoch.geometry.end()) continue;
+    samples.push_back({c.sat, c.code, c.phaseCycles, c.dopplerHz, c.wavelength, g->second.elevation});
+    tested.push_back(&c);
+  }
+  const auto jumps = screen.testEpoch(epoch.time, samples);
+  for (std::size_t i = 0; i < jumps.size(); ++i)
+    if (jumps[i] && jumps[i]->slip) flag(*tested[i], session, "doppler", jumps[i]->statistic, jumps[i]->threshold);
 }
 
 }  // namespace
@@ -174,6 +224,16 @@ Session readSession(const io::SolveConfig& config, WarningLog& warnings, const i
   // Test across the same gaps that keep an arc open (a 30 s file is tested every epoch).
   gfOptions.maxGap = config.maxGapSeconds > 0 ? config.maxGapSeconds : 1.5 * std::max(rover.header().interval, 1.0);
   gnss::GeometryFreeScreen screen(gfOptions);
+  gnss::MelbourneWubbenaScreenOptions mwOptions;
+  mwOptions.codeSigmaA = mwOptions.codeSigmaB = config.codeSigmaM;
+  mwOptions.carrierSigmaA = mwOptions.carrierSigmaB = config.carrierSigmaM;
+  mwOptions.maxGap = gfOptions.maxGap;
+  gnss::MelbourneWubbenaScreen mwScreen(mwOptions);
+  gnss::DopplerPhaseScreenOptions dopplerOptions;
+  dopplerOptions.carrierSigmaA = dopplerOptions.carrierSigmaB = config.carrierSigmaM;
+  dopplerOptions.dopplerSigmaA = dopplerOptions.dopplerSigmaB = config.dopplerSigmaMps;
+  dopplerOptions.maxGap = gfOptions.maxGap;
+  gnss::DopplerPhaseScreen dopplerScreen(dopplerOptions);
 
   const Geodetic baseGeodetic = ecefToGeodetic(session.basePosition);
   gnss::EpochPairReader pairs(rover, base, ddOptions.timeTolerance);
@@ -239,6 +299,8 @@ Session readSession(const io::SolveConfig& config, WarningLog& warnings, const i
       epoch.sets.push_back(set);
     }
     screenGeometryFree(epoch, session, screen);
+    screenMelbourneWubbena(epoch, session, mwScreen);
+    screenDoppler(epoch, session, dopplerScreen);
     if (epoch.sets.empty()) {
       ++session.epochsWithoutDd;
       continue;

@@ -9,9 +9,12 @@
 // the Sagnac term for the rover, this file for the base. The DD troposphere is the difference
 // of Saastamoinen at both receivers (rover at its SPP position: a metre off changes it < 1 mm).
 // Ionosphere is not modelled: it cancels over short baselines (say so for long ones).
-// Pre-screens: where a satellite has two bands, a jump of its single-differenced geometry-free
-// combination (gnss/geometry_free_screen.h) marks a slip; the first screen that fires on a
-// carrier is recorded in it (CarrierSingleDifference::preScreen) and its arc restarts there.
+// Pre-screens, in this order: where a satellite has two bands, a jump of its single-differenced
+// geometry-free (gnss/geometry_free_screen.h) or Melbourne-Wubbena combination (gnss/
+// melbourne_wubbena_screen.h; needs both codes) flags both bands; where both receivers give the
+// carrier's Doppler, a phase change that the Doppler does not explain (gnss/doppler_phase_screen.h)
+// flags that carrier. The first screen that fires on a carrier is recorded in it
+// (CarrierSingleDifference::preScreen) and its arc restarts there.
 // The slip stage (graph/slip_stage.h) then estimates the jump and repairs it or keeps the break.
 #include "slipguard/core/warnings.h"
 #include "slipguard/gnss/double_difference.h"
@@ -21,6 +24,7 @@
 
 #include <Eigen/Core>
 
+#include <limits>
 #include <map>
 #include <optional>
 #include <string>
@@ -59,6 +63,8 @@ struct CarrierSingleDifference {
   double wavelength = 0;       // m
   double phaseCycles = 0;      // rover - base carrier, cycles
   double codeMetres = 0;       // rover - base code of the same attribute, m (NaN when absent)
+  double dopplerHz = std::numeric_limits<double>::quiet_NaN();  // rover - base Doppler of the same
+                                                                // attribute, Hz (NaN when absent)
   bool lossOfLock = false;     // LLI bit 0 at either receiver
   std::optional<PreScreenFlag> preScreen;  // the first pre-screen that flagged a slip here
   ArcLink link = ArcLink::Auto;
