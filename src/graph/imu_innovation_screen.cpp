@@ -184,13 +184,15 @@ void screenGroup(const std::vector<ImuInnovation>& group, double z, std::vector<
     flagged += std::abs(d.back()) > z * sigma.back();
   }
   if (flagged == 0) return;
-  if (group.size() >= 2) {
+  // A pivot whose own arc breaks here (LLI, a pre-screen, a gap) is the first suspect, whatever
+  // the number of DDs: with one DD its slip would otherwise go to the other satellite.
+  if (group.size() >= 2 || group.front().pivotArcBreaks) {
     // A pivot slip of J cycles moves every d_i by -lambda J.
     const double shift = median(d);
     int cleared = 0;
     for (std::size_t i = 0; i < d.size(); ++i)
       cleared += std::abs(d[i]) > z * sigma[i] && std::abs(d[i] - shift) <= z * sigma[i];
-    if (cleared >= 2) {
+    if (cleared >= 2 || (cleared >= 1 && group.front().pivotArcBreaks)) {
       const ImuInnovation& g = group.front();
       out.push_back(candidate(g.pivotArc, g.epoch, std::abs(shift) / median(sigma), z, -shift / g.wavelength));
       for (auto& x : d) x -= shift;

@@ -9,6 +9,9 @@
 namespace slipguard::graph {
 namespace {
 
+// First differences needed before the arc's own scatter replaces the model's sigma.
+constexpr int kMinScatterSamples = 10;
+
 double median(std::vector<double> v) {
   const auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
   std::nth_element(v.begin(), mid, v.end());
@@ -79,7 +82,7 @@ std::vector<SlipCandidate> residualSteps(const ArcResidualSeries& series, int ar
     }
     double modelVariance = 0;
     for (int i = b0; i < a1; ++i) modelVariance += series.sigma[static_cast<std::size_t>(i)] * series.sigma[static_cast<std::size_t>(i)];
-    const double sigmaS = std::max(std::sqrt(modelVariance / (a1 - b0)), scatter);
+    const double sigmaS = n > kMinScatterSamples ? scatter : std::sqrt(modelVariance / (a1 - b0));
     const double jump = median({s.begin() + a1 - na, s.begin() + a1}) - median({s.begin() + b0, s.begin() + e});
     const double sigmaJump = 1.2533 * sigmaS * std::sqrt(1.0 / nb + 1.0 / na);
     const double statistic = std::abs(jump) / sigmaJump;

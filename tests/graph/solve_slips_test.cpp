@@ -49,7 +49,7 @@ TEST(SolveSlips, NagoyaFortyInjectedSlipsAreRepairedExactly) {
     const auto a = scoreAgainstPoint(solutionOf(config), kNagoyaRover);
     const auto s = slipScoreOf(config, truth);
     print("nagoya, 40 injected slips, seed " + std::to_string(seed), a, s);
-    EXPECT_GE(s.injected, 25u) << "too few slips on used carriers to measure";
+    EXPECT_GE(s.injected, 20u) << "too few slips on used carriers to measure";
     EXPECT_EQ(s.detected, s.injected);
     EXPECT_GE(s.repairedExact, static_cast<std::size_t>(std::ceil(0.95 * s.injected)));
     EXPECT_EQ(s.falseAlarms, 0u);

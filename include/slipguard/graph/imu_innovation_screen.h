@@ -34,8 +34,9 @@
 // hypothesis takes the pivot's jump as -median(d_i) and re-tests every DD with it removed; where
 // it clears at least two flagged DDs (more than any other satellite's own slip can explain), the
 // candidate is on the pivot's arc and the DDs still flagged after removing it go to their own
-// satellites. With one DD a pivot slip cannot be told from the other satellite's: it goes to
-// the other satellite.
+// satellites. A pivot whose own arc breaks at k (LLI, a pre-screen, a gap) is taken first even
+// where it clears a single DD; otherwise, with one DD, a pivot slip cannot be told from the
+// other satellite's: it goes to the other satellite.
 //
 // Arcs: the test pairs the carriers of one satellite and signal at j and k whatever their arcs
 // (an LLI flag or a pre-screen has already started a new arc at k): the candidate is then on the
