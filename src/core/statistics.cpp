@@ -46,14 +46,46 @@ double twoSidedNormalQuantile(double alpha) {
   return -normalQuantile(0.5 * alpha);
 }
 
+namespace {
+// Upper regularised incomplete gamma Q(a, x) = Gamma(a, x) / Gamma(a): the series of P for
+// x < a + 1, Lentz's continued fraction for Q beyond (both converge fast there).
+double upperGammaQ(double a, double x) {
+  if (x <= 0) return 1.0;
+  const double logPrefix = a * std::log(x) - x - std::lgamma(a);
+  if (x < a + 1.0) {
+    double term = 1.0 / a, sum = term;
+    for (int n = 1; n < 1000 && std::abs(term) > 1e-16 * std::abs(sum); ++n) sum += term *= x / (a + n);
+    return 1.0 - sum * std::exp(logPrefix);
+  }
+  const double tiny = 1e-300;
+  double b = x + 1.0 - a, c = 1.0 / tiny, d = 1.0 / b, h = d;
+  for (int n = 1; n < 1000; ++n) {
+    const double an = -n * (n - a);
+    b += 2.0;
+    d = an * d + b;
+    d = std::abs(d) < tiny ? tiny : d;
+    c = b + an / c;
+    c = std::abs(c) < tiny ? tiny : c;
+    d = 1.0 / d;
+    const double delta = d * c;
+    h *= delta;
+    if (std::abs(delta - 1.0) < 1e-16) break;
+  }
+  return std::exp(logPrefix) * h;
+}
+}  // namespace
+
 double chiSquareUpperQuantile(int dof, double alpha) {
   if (dof < 1) throw Error("chi-square quantile: dof must be at least 1, got " + std::to_string(dof));
-  if (dof == 1) {
-    const double z = twoSidedNormalQuantile(alpha);
-    return z * z;
+  if (!(alpha > 0.0 && alpha < 1.0)) throw Error("chi-square quantile: alpha must be in (0, 1), got " + std::to_string(alpha));
+  // P(chi2_k > x) = Q(k/2, x/2), decreasing in x: bisection to double precision.
+  double lo = 0.0, hi = dof + 10.0;
+  while (upperGammaQ(0.5 * dof, 0.5 * hi) > alpha) hi *= 2.0;
+  for (int i = 0; i < 200 && hi - lo > 1e-12 * hi; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (upperGammaQ(0.5 * dof, 0.5 * mid) > alpha ? lo : hi) = mid;
   }
-  const double k = dof, h = 2.0 / (9.0 * k);
-  return k * std::pow(1.0 - h - normalQuantile(alpha) * std::sqrt(h), 3);
+  return 0.5 * (lo + hi);
 }
 
 }  // namespace slipguard

@@ -83,10 +83,13 @@ std::vector<SlipCandidate> residualSteps(const ArcResidualSeries& series, int ar
     double modelVariance = 0;
     for (int i = b0; i < a1; ++i) modelVariance += series.sigma[static_cast<std::size_t>(i)] * series.sigma[static_cast<std::size_t>(i)];
     const double sigmaS = n > kMinScatterSamples ? scatter : std::sqrt(modelVariance / (a1 - b0));
-    const double jump = median({s.begin() + a1 - na, s.begin() + a1}) - median({s.begin() + b0, s.begin() + e});
+    const double before = median({s.begin() + b0, s.begin() + e});
+    const double jump = median({s.begin() + a1 - na, s.begin() + a1}) - before;
     const double sigmaJump = 1.2533 * sigmaS * std::sqrt(1.0 / nb + 1.0 / na);
     const double statistic = std::abs(jump) / sigmaJump;
-    if (statistic <= z || std::abs(jump) < options.minCycles) {
+    // The step must be there at e itself (not only in a window that an outlier at its end tips).
+    const bool atEpoch = std::abs(s[static_cast<std::size_t>(e)] - before - jump) <= 0.5 * std::abs(jump);
+    if (statistic <= z || std::abs(jump) < options.minCycles || !atEpoch) {
       closeRun();
       continue;
     }

@@ -42,10 +42,14 @@ TEST(ChiSquareQuantile, AgreesWithTheTable) {
     int dof;
     double alpha, x, relative;
   };
-  const Case cases[] = {{1, 1e-3, 10.828, 1e-4},  {2, 1e-3, 13.816, 0.01},  {5, 0.05, 11.070, 0.005},
-                        {10, 1e-3, 29.588, 0.005}, {30, 1e-3, 59.703, 0.003}, {100, 1e-3, 149.449, 0.002}};
+  const Case cases[] = {{1, 1e-3, 10.828, 1e-4}, {2, 1e-3, 13.816, 1e-4}, {5, 0.05, 11.070, 1e-4},
+                        {10, 1e-3, 29.588, 1e-4}, {30, 1e-3, 59.703, 1e-4}, {100, 1e-3, 149.449, 1e-4}};
   for (const Case& c : cases)
     EXPECT_NEAR(slipguard::chiSquareUpperQuantile(c.dof, c.alpha), c.x, c.relative * c.x) << c.dof << " dof, alpha " << c.alpha;
   EXPECT_THROW(slipguard::chiSquareUpperQuantile(0, 0.01), slipguard::Error);
   EXPECT_THROW(slipguard::chiSquareUpperQuantile(3, 1.0), slipguard::Error);
+  // Two degrees of freedom in closed form: -2 ln(alpha).
+  for (double alpha : {0.5, 1e-2, 1e-6}) EXPECT_NEAR(slipguard::chiSquareUpperQuantile(2, alpha), -2.0 * std::log(alpha), 1e-9);
+  // One: the square of the two-sided normal quantile.
+  EXPECT_NEAR(slipguard::chiSquareUpperQuantile(1, 1e-4), std::pow(twoSidedNormalQuantile(1e-4), 2), 1e-8);
 }

@@ -11,9 +11,9 @@ double normalQuantile(double p);
 /// z with P(|N(0,1)| > z) = alpha (two-sided), i.e. normalQuantile(1 - alpha/2).
 double twoSidedNormalQuantile(double alpha);
 
-/// x with P(chi2(dof) > x) = alpha: the exact square of the two-sided normal quantile for one
-/// degree of freedom, Wilson-Hilferty's cube-root normal approximation beyond (within 1 % at
-/// 2 dof and alpha 1e-3, better with more). Throws slipguard::Error unless dof >= 1, 0 < alpha < 1.
+/// x with P(chi2(dof) > x) = alpha, by bisection on the regularised upper incomplete gamma
+/// function Q(dof/2, x/2) (series / continued fraction). Throws slipguard::Error unless
+/// dof >= 1 and 0 < alpha < 1.
 double chiSquareUpperQuantile(int dof, double alpha);
 
 }  // namespace slipguard
