@@ -23,3 +23,9 @@ if(TARGET solve_bench AND TARGET slipguard)
   target_compile_definitions(solve_bench PRIVATE SLIPGUARD_BINARY="$<TARGET_FILE:slipguard>")
   add_dependencies(solve_bench slipguard)
 endif()
+
+# slip_bench runs slipguard (solve, inject-slips) and rnx2rtkp as child processes, as solve_bench.
+if(TARGET slip_bench AND TARGET slipguard)
+  target_compile_definitions(slip_bench PRIVATE SLIPGUARD_BINARY="$<TARGET_FILE:slipguard>")
+  add_dependencies(slip_bench slipguard)
+endif()
