@@ -167,6 +167,7 @@ ArcJumpValidation resolveArcJumps(std::vector<ArcJump>& jumps, const Eigen::Matr
     jumps[p].integer = std::llround(jumps[p].floatCycles);
     jumps[p].commonShift = true;
     ++out.validated;
+    ++out.tested;  // counted with the rows it anchors
   }
   return out;
 }

@@ -53,6 +53,32 @@ bool isHalfCycle(const ArcJump& j, double z) {
   return fraction > z * j.sigma && std::abs(fraction - 0.5) < z * j.sigma;
 }
 
+// A receiver-wide event: where more than half of a system and signal's arcs tracked at an epoch
+// break there, the others break too. Their slips cannot show in residuals any more (nothing
+// continuous is left to hold the states), and one unflagged slip among them would corrupt the
+// float solution of the whole session (nagoya with every carrier slipping at one epoch: five
+// BeiDou carriers without a second band slipped unseen and nothing was fixed). Returns how many.
+int breakReceiverWide(Session& session, const SessionProblem& problem, std::map<CarrierKey, CandidateInfo>& candidates) {
+  std::map<std::pair<std::string, int>, int> breaking;  // (group, epoch) -> arcs starting there after another
+  for (const auto& arc : problem.arcs())
+    if (arc.previous >= 0) ++breaking[{arc.group(), arc.firstEpoch}];
+  int added = 0;
+  for (const auto& [key, count] : breaking) {
+    const auto& [group, epoch] = key;
+    std::vector<const AmbiguityArc*> through;  // arcs of the group going on across the epoch
+    for (const auto& arc : problem.arcs())
+      if (arc.group() == group && arc.firstEpoch < epoch && arc.lastEpoch >= epoch) through.push_back(&arc);
+    if (through.empty() || count <= static_cast<int>(through.size())) continue;
+    for (const AmbiguityArc* arc : through)
+      if (setArcLink(session, arc->sat, arc->code, epoch, ArcLink::Break)) {
+        candidates[{arc->sat, arc->code, epoch}] = {"receiver_wide", static_cast<double>(count),
+                                                    0.5 * (count + static_cast<double>(through.size()))};
+        ++added;
+      }
+  }
+  return added;
+}
+
 struct ArcBreak {
   int before = -1, after = -1;
   CandidateInfo why;
@@ -131,6 +157,8 @@ SlipStageResult runSlipStage(Session& session, std::unique_ptr<SessionProblem>& 
     result.rounds = round;
     rebuild("slip_split_" + std::to_string(round));
   }
+
+  if (breakReceiverWide(session, *problem, candidates) > 0) rebuild("slip_split_receiver_wide");
 
   // 2. Estimate every break's jump; 3. decide jointly.
   std::vector<ArcBreak> breaks = arcBreaks(session, *problem, candidates, problemOptions.maxGapSeconds, options.maxRepairGapS);

@@ -86,7 +86,7 @@ TEST(ArcJumps, TunnelClusterResolvedInItsDifferences) {
     jumps[i].sigma = std::sqrt(C(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(i)));
   }
   const ArcJumpValidation v = resolveArcJumps(jumps, C, arcs, kBands, kOptions, 0.25, 1e-3, 0.02);
-  EXPECT_EQ(v.tested, 2);     // the two differences to the pivot
+  EXPECT_EQ(v.tested, 3);     // the two differences to the pivot, and the pivot
   EXPECT_EQ(v.validated, 3);  // and the pivot
   int pivots = 0;
   for (std::size_t i = 0; i < 3; ++i) {

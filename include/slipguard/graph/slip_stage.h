@@ -5,7 +5,9 @@
 //      first; one that shares a carrier factor at its epoch with a stronger one waits for the next
 //      round (a slip of a reference satellite shows on every DD against it). Each taken
 //      candidate breaks its arc at its epoch (ArcLink::Break), the problem is rebuilt (warm) and
-//      solved again; up to maxRounds rounds, until no candidate is left.
+//      solved again; up to maxRounds rounds, until no candidate is left. Where more than half of
+//      a system and signal's arcs break at one epoch, the rest break too (detector
+//      receiver_wide: with nothing continuous left, their own slips cannot show).
 //   2. Estimate: every break between two arcs of one satellite and signal -- the candidates of
 //      step 1, the receiver's loss-of-lock flags, the pre-screens' flags and re-acquisitions after
 //      an outage of at most maxRepairGapS -- gets its float jump and sigma (arc_jumps.h).
