@@ -1,6 +1,7 @@
 // `slipguard evaluate`: scores a solution (.pos) against truth (truth.csv or a fixed point) and,
 // optionally, the slip decisions (slips.csv) against slips_truth.csv, by slip size and (with the
-// rover's observations) reacquisitions by outage length. Prints one JSON object.
+// rover's observations) reacquisitions by outage length; with the solve's ambiguities.csv, only
+// the slips on carriers the solve observed. Prints one JSON object.
 #include "command_registry.h"
 
 #include "slipguard/core/constants.h"
@@ -23,7 +24,7 @@ namespace {
 using namespace slipguard;
 
 struct EvaluateOptions {
-  std::string solution, truthCsv, slips, slipsTruth, rover;
+  std::string solution, truthCsv, slips, slipsTruth, rover, observed;
   std::vector<double> truthLlh, truthEcef;
 };
 
@@ -62,12 +63,17 @@ void runEvaluate(const EvaluateOptions& o) {
 
   // Every input is read before the first character is printed: bad input prints no half JSON.
   std::optional<io::SlipScore> slips;
+  std::size_t notObserved = 0;
   if (!o.slips.empty()) {
     std::optional<gnss::CarrierOutages> outages;
     if (!o.rover.empty()) outages.emplace(o.rover);
     io::OutageLookup outageOf;
     if (outages) outageOf = [&outages](const io::SlipTruth& s) { return outages->before(s.sat, s.signal, s.time); };
-    slips = io::scoreSlips(io::readSlipsCsv(o.slips), io::readSlipsTruthCsv(o.slipsTruth), 0.5, outageOf);
+    std::vector<io::SlipTruth> truth = io::readSlipsTruthCsv(o.slipsTruth);
+    const std::size_t all = truth.size();
+    if (!o.observed.empty()) truth = io::slipsOnObservedCarriers(truth, o.observed);
+    notObserved = all - truth.size();
+    slips = io::scoreSlips(io::readSlipsCsv(o.slips), truth, 0.5, outageOf);
   }
 
   std::printf("{\"epochs\": %zu, \"fix_rate\": %.4f, \"h_rms_m\": %.4f, \"v_rms_m\": %.4f, \"h_p95_m\": %.4f, "
@@ -81,6 +87,7 @@ void runEvaluate(const EvaluateOptions& o) {
     std::printf(", \"injected\": %zu, \"detected\": %zu, \"repaired_exact\": %zu, \"false_alarms\": %zu, "
                 "\"missed\": %zu",
                 s.injected, s.detected, s.repairedExact, s.falseAlarms, s.missed);
+    if (!o.observed.empty()) std::printf(", \"not_observed\": %zu", notObserved);
     std::printf(", \"by_size\": {");
     for (int c = 0; c < 4; ++c)
       std::printf("%s\"%s\": {\"injected\": %zu, \"detected\": %zu, \"repaired_exact\": %zu}", c ? ", " : "",
@@ -113,6 +120,11 @@ const bool registered = cli::registerCommand("evaluate", [](CLI::App& app) {
   auto* rover = cmd->add_option("--rover", options->rover,
                                 "Rover observations (RINEX): score reacquisitions by outage length (by_outage)")
                    ->check(CLI::ExistingFile);
+  auto* observed = cmd->add_option("--observed", options->observed,
+                                   "The solve's ambiguities.csv: score only the slips on carriers it observed "
+                                   "(not_observed counts the others)")
+                      ->check(CLI::ExistingFile);
+  observed->needs(slips);
   slips->needs(slipsTruth);
   slipsTruth->needs(slips);
   rover->needs(slips);

@@ -33,15 +33,20 @@ echo "  vs truth: $("$BIN" evaluate --solution "$OUT/sim_spp.pos" --truth "$SIM/
 RUNS="$OUT/runs.tsv"
 : > "$RUNS"
 # run LABEL SOLUTION.pos COMMAND...: runs COMMAND (its output indented), appends LABEL, its wall
-# time and the evaluate JSON of SOLUTION.pos to runs.tsv.
+# time and the evaluate JSON of SOLUTION.pos to runs.tsv (with the slip scores where the run
+# wrote slips.csv beside it).
 run() {
-  local label="$1" pos="$2" t0 t1
+  local label="$1" pos="$2" t0 t1 dir
   shift 2
   t0=$EPOCHREALTIME
   "$@" | sed 's/^/  /'
   t1=$EPOCHREALTIME
+  dir=$(dirname "$pos")
+  local slips=()
+  [ -f "$dir/slips.csv" ] && slips=(--slips "$dir/slips.csv" --slips-truth "$SIM/slips_truth.csv"
+    --observed "$dir/ambiguities.csv" --rover "$SIM/rover.obs")
   printf '%s\t%s\t%s\n' "$label" "$(awk -v a="$t0" -v b="$t1" 'BEGIN { print b - a }')" \
-    "$("$BIN" evaluate --solution "$pos" --truth "$SIM/truth.csv")" >> "$RUNS"
+    "$("$BIN" evaluate --solution "$pos" --truth "$SIM/truth.csv" "${slips[@]}")" >> "$RUNS"
 }
 echo "== solve: factor-graph smoother, 4 x MPU6050 fused (data/solve_example.yaml) -> demo_out/solve"
 run "slipguard solve, 4-IMU cluster" "$OUT/solve/solution.pos" "$BIN" solve "$ROOT/data/solve_example.yaml" --plots

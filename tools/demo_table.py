@@ -9,6 +9,9 @@ tunnel is scored on fewer epochs: the epochs column says so); a wrong fix is a f
 than evaluate's threshold from the truth; H / V RMS over every epoch output, fixed or not.
 "in GNSS gaps": the IMU runs' IMU-only states in the tunnel and under the overpasses (Q 7, scored
 apart by evaluate): how many, and their horizontal RMS.
+"slips": slipguard's slips.csv against slips_truth.csv (evaluate --observed: the slips on carriers
+the solve observed): detected / repaired to the exact integer / injected, false alarms; and the
+re-acquisitions after the tunnel and the overpasses repaired exactly (RTKLIB writes no slip file).
 """
 import argparse
 import json
@@ -24,12 +27,21 @@ def gaps(s):
     return f"{n}, H RMS {length(s['imu_bridged_h_rms_m'])}" if n else "none"
 
 
+def slips(s):
+    if "injected" not in s:
+        return "-"
+    reacquired = sum(c["reacquired"] for c in s.get("by_outage", {}).values())
+    exact = sum(c["repaired_exact"] for c in s.get("by_outage", {}).values())
+    return (f"{s['detected']} / {s['repaired_exact']} / {s['injected']}, {s['false_alarms']} false; "
+            f"re-acq. {exact} / {reacquired}")
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("runs")
     parser.add_argument("-o", "--markdown")
     args = parser.parse_args()
-    header = ["run", "epochs", "fix %", "wrong-fix %", "H RMS", "V RMS", "in GNSS gaps", "seconds"]
+    header = ["run", "epochs", "fix %", "wrong-fix %", "H RMS", "V RMS", "in GNSS gaps", "slips", "seconds"]
     rows = []
     with open(args.runs) as f:
         for line in f:
@@ -38,7 +50,7 @@ def main():
             label, seconds, score = line.rstrip("\n").split("\t", 2)
             s = json.loads(score)
             rows.append([label, str(s["epochs"]), f"{100 * s['fix_rate']:.1f}", f"{100 * s['wrong_fix_rate']:.1f}",
-                         length(s["h_rms_m"]), length(s["v_rms_m"]), gaps(s), f"{float(seconds):.1f}"])
+                         length(s["h_rms_m"]), length(s["v_rms_m"]), gaps(s), slips(s), f"{float(seconds):.1f}"])
     widths = [max(len(r[i]) for r in [header] + rows) for i in range(len(header))]
 
     def text(r):

@@ -6,7 +6,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdlib>
+#include <map>
+#include <tuple>
 
 namespace slipguard::io {
 
@@ -58,6 +61,7 @@ std::vector<SlipDecision> readSlipsCsv(const std::string& path) {
                     detector = csv.column("detector"), statistic = csv.column("statistic"),
                     threshold = csv.column("threshold"), jump = csv.column("float_jump_cycles"),
                     repaired = csv.column("repaired_cycles"), status = csv.column("status");
+  const std::optional<std::size_t> note = csv.findColumn("note");
   std::vector<SlipDecision> decisions;
   std::vector<std::string> f;
   while (csv.next(f)) {
@@ -73,11 +77,28 @@ std::vector<SlipDecision> readSlipsCsv(const std::string& path) {
     d.threshold = csv.number(f, threshold);
     d.floatJumpCycles = f[jump].empty() ? 0.0 : csv.number(f, jump);
     if (!f[repaired].empty()) d.repairedCycles = std::lround(csv.number(f, repaired));
+    if (note) d.note = f[*note];
     if (d.status == "repaired" && !d.repairedCycles)
       throw Error("a repaired slip needs repaired_cycles", path, csv.lineNumber());
     decisions.push_back(d);
   }
   return decisions;
+}
+
+std::vector<SlipTruth> slipsOnObservedCarriers(const std::vector<SlipTruth>& truth, const std::string& ambiguitiesCsv) {
+  CsvReader csv(ambiguitiesCsv);
+  const std::size_t sat = csv.column("sat"), signal = csv.column("signal"), first = csv.column("first_gpst"),
+                    last = csv.column("last_gpst");
+  std::multimap<std::pair<std::string, std::string>, std::pair<GpsTime, GpsTime>> spans;
+  std::vector<std::string> f;
+  while (csv.next(f)) spans.insert({{f[sat], f[signal]}, {csv.time(f, first), csv.time(f, last)}});
+  std::vector<SlipTruth> out;
+  for (const auto& s : truth) {
+    const auto [from, to] = spans.equal_range({s.sat, s.signal});
+    if (std::any_of(from, to, [&](const auto& a) { return s.time - a.second.first >= -0.5 && a.second.second - s.time >= -0.5; }))
+      out.push_back(s);
+  }
+  return out;
 }
 
 int slipSizeClass(long cycles) {
@@ -100,13 +121,22 @@ SlipScore scoreSlips(const std::vector<SlipDecision>& decisions, const std::vect
   auto matches = [&](const SlipDecision& d, const SlipTruth& s) {
     return d.sat == s.sat && d.signal == s.signal && std::abs(d.time - s.time) <= timeTolerance;
   };
+  // The common integer of each re-acquired group (system, signal, time) whose repair set one.
+  std::map<std::tuple<char, std::string, std::int64_t>, long> commonShift;
+  auto groupOf = [](const SlipTruth& s) { return std::make_tuple(s.sat.at(0), s.signal, std::llround(s.time.toSeconds())); };
+  for (const auto& s : truth)
+    for (const auto& d : decisions)
+      if (s.kind != "injected" && d.note == "common_shift" && d.repairedCycles && matches(d, s))
+        commonShift[groupOf(s)] = *d.repairedCycles - s.cycles;
   SlipScore score;
   for (const auto& s : truth) {
     bool detected = false, exact = false;
+    const auto shift = s.kind == "injected" ? commonShift.end() : commonShift.find(groupOf(s));
+    const long offset = shift == commonShift.end() ? 0 : shift->second;
     for (const auto& d : decisions) {
       if (d.status == "rejected" || !matches(d, s)) continue;
       detected = true;
-      if (d.status == "repaired" && d.repairedCycles && *d.repairedCycles == s.cycles) exact = true;
+      if (d.status == "repaired" && d.repairedCycles && *d.repairedCycles - s.cycles == offset) exact = true;
     }
     if (s.kind != "injected") {
       const std::optional<double> outage = outageOf ? outageOf(s) : std::nullopt;

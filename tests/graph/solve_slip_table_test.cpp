@@ -26,7 +26,7 @@ constexpr double kOutagesS[5] = {1, 2, 5, 10, 20};
 /// the repair is exact when repaired - true cycles is one constant per system and signal.
 struct DdOutageScore {
   std::size_t reacquired = 0, repaired = 0, exact = 0, wrong = 0, newArc = 0;
-  std::size_t perSatelliteExact = 0;  // evaluate's count: the undifferenced integer itself
+  std::size_t evaluateExact = 0;  // io::scoreSlips' count (DD-aware through the common_shift note), for comparison
 };
 
 std::array<DdOutageScore, 5> scoreReacquisitionsInDd(const std::string& slipsCsv, const std::string& truthCsv,
@@ -52,7 +52,6 @@ std::array<DdOutageScore, 5> scoreReacquisitionsInDd(const std::string& slipsCsv
       continue;
     }
     ++s.repaired;
-    s.perSatelliteExact += *kept->repairedCycles == t.cycles;
     offsets[{k, t.sat[0], t.signal}].push_back(*kept->repairedCycles - t.cycles);
   }
   for (const auto& [key, list] : offsets) {
@@ -87,6 +86,7 @@ TableRow solveRow(io::SolveConfig config, const std::string& out, const std::str
   r.name = name;
   r.slips = slipScoreOf(config, sim + "/slips_truth.csv", config.rover);
   r.outages = scoreReacquisitionsInDd(out + "/slips.csv", sim + "/slips_truth.csv", outages);
+  for (int k = 0; k < 5; ++k) r.outages[static_cast<std::size_t>(k)].evaluateExact = r.slips.byOutage[k].repairedExact;
   for (int k = 0; k < 5; ++k) {
     const DdOutageScore& o = r.outages[k];
     if (o.reacquired == 0 || o.exact != o.reacquired) break;
@@ -109,12 +109,12 @@ void printTable(const std::vector<TableRow>& rows, const std::vector<ins::ImuCom
     std::cout << " | " << r.slips.falseAlarms << " | " << 100 * r.fixRate << " | " << 100 * r.wrongFixRate << " |\n";
   }
   std::cout << "\nre-acquired carriers after an all-satellite gap, repaired exactly in DD (wrong in DD; "
-               "evaluate's per-satellite count) by outage\n"
+               "evaluate's count) by outage\n"
                "| run | 1 s | 2 s | 5 s | 10 s | 20 s | longest all exact |\n|---|---|---|---|---|---|---|\n";
   for (const auto& r : rows) {
     std::cout << "| " << r.name;
     for (const auto& o : r.outages)
-      std::cout << " | " << fraction(o.exact, o.reacquired) << " (" << o.wrong << "; " << o.perSatelliteExact << ")";
+      std::cout << " | " << fraction(o.exact, o.reacquired) << " (" << o.wrong << "; " << o.evaluateExact << ")";
     std::cout << " | " << (r.longestExactS > 0 ? std::to_string(static_cast<int>(r.longestExactS)) + " s" : "< 1 s")
               << " |\n";
   }
@@ -188,6 +188,7 @@ TEST(SolveSlipTable, ClusterRepairsReacquisitionsAfterLongerGapsThanOneImuOrNone
     for (const auto& o : r.outages) {
       EXPECT_EQ(o.reacquired, 36u) << r.name;  // 18 satellites x 2 carriers after each gap
       EXPECT_EQ(o.wrong, 0u) << r.name;        // a repair is exact in DD or not made
+      EXPECT_EQ(o.evaluateExact, o.exact) << r.name;  // evaluate agrees with this independent count
     }
   }
   // Re-acquisitions (measured, repaired exactly in DD of 36): cluster 36 36 36 36 17, IMU 0

@@ -10,10 +10,7 @@
 #include "slipguard/io/truth_file.h"
 #include "test_support.h"
 
-#include <algorithm>
 #include <map>
-#include <set>
-#include <sstream>
 #include <optional>
 #include <string>
 
@@ -66,31 +63,14 @@ inline io::AccuracyScore scoreAgainstTruth(const std::vector<io::PosRecord>& sol
 }
 
 /// The solve's slips.csv scored against a slips_truth.csv, counting only the truth slips on
-/// carriers the solve used at that time (an arc of ambiguities.csv spans it: a satellite below
-/// the mask or a signal not solved cannot be detected); re-acquisitions sorted by the outages of
-/// `rover` where given.
+/// carriers the solve observed at that time (io::slipsOnObservedCarriers); re-acquisitions
+/// sorted by the outages of `rover` where given.
 inline io::SlipScore slipScoreOf(const io::SolveConfig& config, const std::string& truthCsv, const std::string& rover = "") {
   std::optional<gnss::CarrierOutages> outages;
   if (!rover.empty()) outages.emplace(rover);
   io::OutageLookup outageOf;
   if (outages) outageOf = [&outages](const io::SlipTruth& s) { return outages->before(s.sat, s.signal, s.time); };
-  std::multimap<std::pair<std::string, std::string>, std::pair<double, double>> spans;  // (sat, signal) -> arc span
-  std::istringstream arcs(readFile(config.outputDir + "/ambiguities.csv"));
-  std::string line;
-  std::getline(arcs, line);  // header: arc,sat,signal,base_signal,first_gpst,last_gpst,...
-  while (std::getline(arcs, line)) {
-    std::vector<std::string> f;
-    std::stringstream fields(line);
-    for (std::string x; std::getline(fields, x, ',');) f.push_back(x);
-    spans.insert({{f.at(1), f.at(2)}, {std::stod(f.at(4)), std::stod(f.at(5))}});
-  }
-  std::vector<io::SlipTruth> truth;
-  for (const auto& s : io::readSlipsTruthCsv(truthCsv)) {
-    const auto [from, to] = spans.equal_range({s.sat, s.signal});
-    const double t = s.time.toSeconds();
-    if (std::any_of(from, to, [&](const auto& a) { return a.second.first - 0.5 <= t && t <= a.second.second + 0.5; }))
-      truth.push_back(s);
-  }
+  const auto truth = io::slipsOnObservedCarriers(io::readSlipsTruthCsv(truthCsv), config.outputDir + "/ambiguities.csv");
   return io::scoreSlips(io::readSlipsCsv(config.outputDir + "/slips.csv"), truth, 0.5, outageOf);
 }
 

@@ -138,6 +138,28 @@ TEST(SolutionScoring, ReacquisitionsByOutageWhereKnown) {
   for (const auto& c : plain.byOutage) EXPECT_EQ(c.reacquired, 0u);
 }
 
+// Every GPS L1 carrier lost at once: the repair sets the group's common integer through its
+// pivot (note common_shift), one cycle off the truth here; the others are exact in DD when they
+// are off by the same cycle. An injected slip is never forgiven a common integer.
+TEST(SolutionScoring, ReacquisitionsOfACommonShiftGroupAreExactInDd) {
+  const std::vector<io::SlipTruth> truth = {{GpsTime(10, 0), "G05", "L1C", 100, 1, "reacquisition"},
+                                            {GpsTime(10, 0), "G07", "L1C", -50, 1, "reacquisition"},
+                                            {GpsTime(10, 0), "G09", "L1C", 20, 1, "reacquisition"},
+                                            {GpsTime(10, 0), "E11", "L1C", 30, 1, "reacquisition"},
+                                            {GpsTime(40, 0), "G13", "L1C", 3, 0, "injected"}};
+  std::vector<io::SlipDecision> d(5);
+  d[0] = {GpsTime(10, 0), "G05", "L1C", "lli", "repaired", 1, 1, 100.6, 101L, "common_shift"};
+  d[1] = {GpsTime(10, 0), "G07", "L1C", "lli", "repaired", 1, 1, -48.4, -49L, ""};  // exact in DD
+  d[2] = {GpsTime(10, 0), "G09", "L1C", "lli", "repaired", 1, 1, 20.1, 20L, ""};    // one off in DD
+  d[3] = {GpsTime(10, 0), "E11", "L1C", "lli", "repaired", 1, 1, 31.0, 31L, ""};    // another system: no shift
+  d[4] = {GpsTime(40, 0), "G13", "L1C", "lli", "repaired", 1, 1, 4.0, 4L, "common_shift"};
+  const io::OutageLookup outage = [](const io::SlipTruth&) -> std::optional<double> { return 2.0; };
+  const auto s = io::scoreSlips(d, truth, 0.5, outage);
+  EXPECT_EQ(s.byOutage[1].reacquired, 4u);
+  EXPECT_EQ(s.byOutage[1].repairedExact, 2u);  // G05, G07
+  EXPECT_EQ(s.repairedExact, 0u);              // G13 is 4, not 3
+}
+
 TEST(SolutionScoring, ReadsSlipsCsvAndRejectsBadStatus) {
   const std::string dir = test::scratchDir();
   test::writeFile(dir + "/slips.csv",
@@ -148,6 +170,11 @@ TEST(SolutionScoring, ReadsSlipsCsvAndRejectsBadStatus) {
   ASSERT_EQ(d.size(), 2u);
   EXPECT_EQ(*d[0].repairedCycles, 3);
   EXPECT_FALSE(d[1].repairedCycles);
+  EXPECT_EQ(d[0].note, "");  // no note column: DESIGN.md's columns alone
+  test::writeFile(dir + "/noted.csv",
+                  "gpst,sat,signal,detector,statistic,threshold,float_jump_cycles,repaired_cycles,status,jump_sigma_cycles,note\n"
+                  "100.0,G05,L1C,lli,1,1,2.96,3,repaired,0.01,common_shift\n");
+  EXPECT_EQ(io::readSlipsCsv(dir + "/noted.csv").at(0).note, "common_shift");
   test::writeFile(dir + "/bad.csv",
                   "gpst,sat,signal,detector,statistic,threshold,float_jump_cycles,repaired_cycles,status\n"
                   "100.0,G05,L1C,robust,25.0,9.0,2.96,,repaired\n");

@@ -48,6 +48,7 @@ struct SlipDecision {
   std::string sat, signal, detector, status;  // status: repaired | new_arc | rejected
   double statistic = 0.0, threshold = 0.0, floatJumpCycles = 0.0;
   std::optional<long> repairedCycles;          // empty where not repaired
+  std::string note;                            // optional column: common_shift, half_cycle
 };
 
 /// Reads slips.csv (`gpst,sat,signal,detector,statistic,threshold,float_jump_cycles,repaired_cycles,status`).
@@ -86,7 +87,16 @@ struct SlipScore {
   ReacquisitionScore byOutage[6]; // reacquisitions with a known outage, by kOutageClasses
 };
 
+/// The truth slips on carriers a solve observed at their time: an arc of its ambiguities.csv
+/// (`sat`, `signal`, `first_gpst`, `last_gpst`) spans it. A slip on a satellite below the mask,
+/// or on a signal or system not solved, cannot be detected and would count as missed.
+std::vector<SlipTruth> slipsOnObservedCarriers(const std::vector<SlipTruth>& truth, const std::string& ambiguitiesCsv);
+
 /// Matches decisions to truth by satellite, signal and time (within `timeTolerance` seconds).
+/// Exact: repaired with the true number of cycles; for the re-acquisitions of a system and
+/// signal whose repair set a common shift (a decision with note common_shift: every carrier of
+/// the group was lost at once, so only DDs were observable), up to that group's common integer:
+/// the pivot's repaired minus true cycles.
 /// Reacquisitions are sorted by outage length where `outageOf` gives it (slips_truth.csv does
 /// not carry it: evaluate derives it from the rover's observation file).
 SlipScore scoreSlips(const std::vector<SlipDecision>& decisions, const std::vector<SlipTruth>& truth,
