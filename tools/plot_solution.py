@@ -4,7 +4,9 @@
      fixed epochs) with the fix status (green fix, orange float, red code only) over time;
   2. normalised carrier residuals per satellite (after the fix), with the +-4 sigma limit the
      smoother uses to accept a fixed epoch;
-  3. every DD ambiguity's float value minus its fixed integer (or its nearest integer when it
+  3. the slip decisions of slips.csv over time, one row per satellite and signal: repaired
+     (green, with the cycles), new arc (orange), rejected (grey), by detector's marker;
+  4. every DD ambiguity's float value minus its fixed integer (or its nearest integer when it
      stayed float), with its 1-sigma bar.
 Usage: plot_solution.py OUTDIR [--truth truth.csv | --truth-ecef X Y Z] [-o solution.png]"""
 import argparse
@@ -74,7 +76,7 @@ def main():
     enu = (xyz - ref) @ R.T
     t0 = t[0]
 
-    fig, axes = plt.subplots(3, 1, figsize=(12, 12))
+    fig, axes = plt.subplots(4, 1, figsize=(12, 16))
     ax = axes[0]
     for i, name in enumerate("ENU"):
         ax.plot(t - t0, enu[:, i], lw=0.8, label=name)
@@ -116,6 +118,33 @@ def main():
     ax.grid(alpha=0.3)
 
     ax = axes[2]
+    slips_path = os.path.join(a.outdir, "slips.csv")
+    slips = read_csv(slips_path) if os.path.exists(slips_path) else []
+    rows = sorted({r["sat"] + " " + r["signal"] for r in slips})
+    row_of = {k: i for i, k in enumerate(rows)}
+    status_colour = {"repaired": "tab:green", "new_arc": "tab:orange", "rejected": "tab:gray"}
+    markers = {"residual_step": "o", "imu_innovation": "D", "lli": "s", "gap": "^", "receiver_wide": "v"}
+    for r in slips:
+        y = row_of[r["sat"] + " " + r["signal"]]
+        ax.scatter(float(r["gpst"]) - t0, y, s=18, c=status_colour.get(r["status"], "k"),
+                   marker=markers.get(r["detector"], "P"))
+        if r["status"] == "repaired" and abs(float(r["repaired_cycles"])) < 1000:
+            ax.annotate(r["repaired_cycles"], (float(r["gpst"]) - t0, y), fontsize=6, xytext=(3, 2),
+                        textcoords="offset points")
+    counts = {s: sum(r["status"] == s for r in slips) for s in status_colour}
+    for s, c in status_colour.items():
+        ax.scatter([], [], c=c, s=18, label=f"{s} ({counts[s]})")
+    for d, m in list(markers.items()) + [("pre-screen", "P")]:
+        ax.scatter([], [], c="k", s=18, marker=m, label=d)
+    ax.set_yticks(range(len(rows)))
+    ax.set_yticklabels(rows, fontsize=5 if len(rows) > 40 else 7)
+    ax.set_xlim(axes[0].get_xlim())
+    ax.set_xlabel("s since " + str(t0))
+    ax.set_title(f"slip decisions (slips.csv): {len(slips)}; repaired cycles beside the green ones")
+    ax.legend(ncol=9, fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.12))
+    ax.grid(alpha=0.3)
+
+    ax = axes[3]
     amb = [r for r in read_csv(os.path.join(a.outdir, "ambiguities.csv")) if r["arc"] != r["ref_arc"]]
     x = np.arange(len(amb))
     fl = np.array([float(r["float_dd_cycles"]) for r in amb])
