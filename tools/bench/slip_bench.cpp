@@ -232,22 +232,14 @@ int main(int argc, char** argv) {
       return a == "--help" || a == "-h" ? 0 : 2;
     }
   }
-  std::string data = SLIPGUARD_SHARED_DATA_DIR;
-  if (const char* env = std::getenv("SLIPGUARD_SHARED_DATA")) data = env;
-  c.slipguard = SLIPGUARD_BINARY;
-  if (const char* env = std::getenv("SLIPGUARD_BIN")) c.slipguard = env;
-  if (!fs::exists(c.slipguard)) {
-    std::fprintf(stderr, "slip_bench: slipguard binary not found at %s (build 'slipguard' or set SLIPGUARD_BIN)\n",
-                 c.slipguard.c_str());
-    return 2;
-  }
-  if (c.work.empty()) c.work = fs::temp_directory_path() / "slipguard_slip_bench";
-  fs::create_directories(c.work);
-  c.haveRtklib = std::system("command -v rnx2rtkp >/dev/null 2>&1") == 0;
+  const auto environment = benchEnvironment("slip_bench", SLIPGUARD_BINARY, SLIPGUARD_SHARED_DATA_DIR, c.work);
+  if (!environment) return 2;
+  const std::string data = environment->data;
+  c.slipguard = environment->slipguard;
+  c.work = environment->work;
+  c.haveRtklib = environment->haveRtklib;
   const auto start = Clock::now();
-  std::printf("slip_bench: slipguard %s\n  work folder %s, shared data %s, %d runs per measurement\n", c.slipguard.c_str(),
-              c.work.string().c_str(), data.c_str(), c.repeats);
-  if (!c.haveRtklib) std::printf("  SKIP RTKLIB: rnx2rtkp not found in PATH (Debian package rtklib): no ratios to it\n");
+  std::printf("  %d runs per measurement\n", c.repeats);
 
   // nagoya_static as solve_bench solves it, its rover file with 40 injected slips.
   Dataset nagoya;

@@ -5,7 +5,10 @@
 
 #include <filesystem>
 #include <fstream>
+#include <cstdio>
+#include <cstdlib>
 #include <map>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -34,6 +37,37 @@ struct Dataset {
   int frequencies = 2;
   std::vector<Variant> variants{Variant{}};  // each solved beside the same RTKLIB runs
 };
+
+/// Where a bench runs: the slipguard binary (SLIPGUARD_BIN, else the build's), the shared data
+/// (SLIPGUARD_SHARED_DATA, else the configured folder), the work folder (created; `work`, else
+/// a temporary one named after the bench) and whether rnx2rtkp is on the PATH.
+struct BenchEnvironment {
+  std::string slipguard, data;
+  fs::path work;
+  bool haveRtklib = false;
+};
+
+/// nullopt (after a message) when the binary is missing.
+inline std::optional<BenchEnvironment> benchEnvironment(const std::string& bench, const std::string& binary,
+                                                        const std::string& dataDir, const fs::path& work) {
+  BenchEnvironment e;
+  e.data = dataDir;
+  if (const char* env = std::getenv("SLIPGUARD_SHARED_DATA")) e.data = env;
+  e.slipguard = binary;
+  if (const char* env = std::getenv("SLIPGUARD_BIN")) e.slipguard = env;
+  if (!fs::exists(e.slipguard)) {
+    std::fprintf(stderr, "%s: slipguard binary not found at %s (build the 'slipguard' target or set SLIPGUARD_BIN)\n",
+                 bench.c_str(), e.slipguard.c_str());
+    return std::nullopt;
+  }
+  e.work = work.empty() ? fs::temp_directory_path() / ("slipguard_" + bench) : work;
+  fs::create_directories(e.work);
+  e.haveRtklib = std::system("command -v rnx2rtkp >/dev/null 2>&1") == 0;
+  std::printf("%s: slipguard %s\n  work folder %s, shared data %s\n", bench.c_str(), e.slipguard.c_str(),
+              e.work.string().c_str(), e.data.c_str());
+  if (!e.haveRtklib) std::printf("  SKIP RTKLIB: rnx2rtkp not found in PATH (Debian package rtklib): no ratios\n");
+  return e;
+}
 
 inline int rtklibNavsys(const std::string& systems) {
   int n = 0;
