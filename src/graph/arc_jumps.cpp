@@ -140,10 +140,13 @@ ArcJumpValidation resolveArcJumps(std::vector<ArcJump>& jumps, const Eigen::Matr
       e(x) = a(ix) - r.final.integers(static_cast<Eigen::Index>(members[static_cast<std::size_t>(x)]));
       for (Eigen::Index y = 0; y < n; ++y) Qe(x, y) = Q(ix, r.final.fixedIndices[members[static_cast<std::size_t>(y)]]);
     }
+    // The fit with the batch's own covariance predicts the merge's cost rise; the test allows
+    // for the multipath floor on top.
+    const double fit = e.dot(Qe.ldlt().solve(e));
     Qe.diagonal().array() += jumpSigmaFloor * jumpSigmaFloor;
     const double F = e.dot(Qe.ldlt().solve(e));
     if (F <= chiSquareUpperQuantile(static_cast<int>(n), modelFalseAlarm)) {
-      out.fitOfValidated += F;
+      out.fitOfValidated += fit;
       continue;
     }
     for (const std::size_t i : members) fits[i] = false;

@@ -48,7 +48,9 @@ bool marginalCovariances(SessionProblem& problem, const std::set<int>& fixedArcs
     epochs[k].positionCovariance = Eigen::Map<Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(c);
     if (!problem.hasImu()) continue;
     covariance.GetCovarianceBlockInTangentSpace(s.attitude, s.attitude, c);
-    epochs[k].attitudeCovariance = Eigen::Map<Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(c);
+    // EigenQuaternionManifold's tangent is half the rotation vector (Plus multiplies by
+    // [cos|d|, sin|d| d/|d|], a rotation by 2|d|): the rotation's covariance is four times it.
+    epochs[k].attitudeCovariance = 4.0 * Eigen::Map<Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(c);
     covariance.GetCovarianceBlock(s.bias, s.bias, c);
     epochs[k].biasCovariance = Eigen::Map<Eigen::Matrix<double, 6, 6, Eigen::RowMajor>>(c);
   }

@@ -27,6 +27,7 @@ std::string withImu(const std::string& dir) { return "imu: " + dir + "/imu.csv\n
 
 struct AttitudeScore {
   double worstTilt = 0, worstHeading = 0, worstHeadingAfterTurn = 0;
+  double normalizedTiltRms = 0;  // tilt errors over the solve's own tilt sigmas
 };
 
 // Worst tilt (east/north) and heading errors over all epochs, and the heading error from
@@ -41,8 +42,11 @@ AttitudeScore scoreAttitude(const std::string& statesCsv, const std::vector<io::
     const Eigen::Vector3d e = attitudeErrorEnuDeg(attitudeOf(r), *t);
     s.worstTilt = std::max({s.worstTilt, std::abs(e.x()), std::abs(e.y())});
     s.worstHeading = std::max(s.worstHeading, std::abs(e.z()));
+    const double ze = e.x() / r.at("sd_tilt_e_deg"), zn = e.y() / r.at("sd_tilt_n_deg");
+    s.normalizedTiltRms += ze * ze + zn * zn;
     if (r.at("gpst") - rows.front().at("gpst") >= afterS) s.worstHeadingAfterTurn = std::max(s.worstHeadingAfterTurn, std::abs(e.z()));
   }
+  s.normalizedTiltRms = std::sqrt(s.normalizedTiltRms / (2.0 * std::max<std::size_t>(rows.size(), 1)));
   return s;
 }
 
@@ -76,10 +80,13 @@ TEST(SolveImu, SimDriveClusterBeatsGnssOnlyAndGetsTheAttitude) {
   EXPECT_EQ(gnss.bridged, 0u);
   const AttitudeScore a = scoreAttitude(imuConfig.outputDir + "/states.csv", truth, 90.0);
   std::cout << "attitude: worst tilt " << a.worstTilt << " deg, heading " << a.worstHeading << " deg, after the turn "
-            << a.worstHeadingAfterTurn << " deg\n";
+            << a.worstHeadingAfterTurn << " deg; tilt errors / sigmas RMS " << a.normalizedTiltRms << "\n";
   EXPECT_LT(a.worstTilt, 0.05);
   EXPECT_LT(a.worstHeadingAfterTurn, 0.2);
   EXPECT_LT(a.worstHeading, 0.2);
+  // The tilt sigmas of states.csv (the marginal covariance, the quaternion tangent's half angle
+  // doubled): errors RMS 1.71 of them, so still optimistic; with the half angle it was 3.4.
+  EXPECT_NEAR(a.normalizedTiltRms, 1.71, 0.3);
 }
 
 // GPS L1 only (single frequency, 5-7 satellites): the GNSS-only batch cannot validate a fix;

@@ -134,11 +134,11 @@ TEST(SolveSharedData, Sept3034FixesMoreThanRtklibAndL1AgreesWithL1L2) {
     }
     std::cout << "sept_3034: fixed by both RTKLIB combined and slipguard: " << common << ", worst difference "
               << worstRtklib * 1e3 << " mm, " << over4cm << " over 4 cm\n";
-    // Measured: 140 epochs, 1-3 cm apart in height; two epochs (06:32:48-49) 5.4 and 8.7 cm, where
-    // G14's L1 carrier steps by a half cycle (slips.csv: half_cycle, kept float) and then slips
-    // with LLI. Our L1-only and L1+L2 solutions agree there within 17 mm: RTKLIB is the odd one.
+    // Measured: 140 epochs, 1-3 cm apart in height; one epoch (06:32:49) 7.5 cm, where G14's L1
+    // carrier steps by a half cycle (slips.csv: half_cycle, kept float) and then slips with LLI.
+    // Our L1-only and L1+L2 solutions agree there within 17 mm: RTKLIB is the odd one.
     EXPECT_GE(common, 130u);
-    EXPECT_LE(over4cm, 2u);
+    EXPECT_LE(over4cm, 1u);
     EXPECT_LT(worstRtklib, 0.09);
   }
   EXPECT_GE(fixedDual, 350u);

@@ -45,7 +45,7 @@ struct ArcJumpValidation {
   double ratio = 0, successRate = 0;
   int tested = 0, validated = 0;
   int epochsFailingModelTest = 0;  // epochs whose validated jumps did not fit their integers
-  double fitOfValidated = 0;       // sum of (J - k)^T Q^-1 (J - k) over the epochs that fit
+  double fitOfValidated = 0;       // sum of (J - k)^T Q^-1 (J - k) (Q without the floor) over the epochs that fit
   std::string reason;
 };
 
