@@ -55,6 +55,10 @@ TEST(MarginalizationPriorFactor, QuaternionDifferenceIsCeresMinus) {
     const double* pf[] = {flipped.data()};
     EXPECT_LT((prior.tangentDifference(pf) - d).norm(), 1e-15);
   }
+  // The tangent is half the rotation vector: a 0.2 rad turn is a difference of norm 0.1.
+  const std::vector<double> turned = coeffs(rotation(0.2, {1.0, 2.0, 2.0}) * q0);
+  const double* pt[] = {turned.data()};
+  EXPECT_NEAR(prior.tangentDifference(pt).norm(), 0.1, 1e-15);
   // And it inverts Plus: (q0 ⊞ d) ⊟ q0 = d.
   const Eigen::Vector3d d(0.3, -0.1, 0.45);
   std::vector<double> x(4);
