@@ -7,8 +7,6 @@
 #include <ceres/crs_matrix.h>
 #include <ceres/manifold.h>
 
-#include <algorithm>
-#include <cmath>
 #include <set>
 #include <string>
 

@@ -53,6 +53,8 @@ std::vector<ceres::ResidualBlockId> residualBlocksTouching(const ceres::Problem&
 /// that touch them) at the blocks' current values; the problem is not changed. Kept blocks must be
 /// Euclidean or carry a ceres::EigenQuaternionManifold. Throws slipguard::Error on a block not in
 /// the problem, a residual list that is not the touching set, or another manifold on a kept block.
+/// A block held constant gets zero Jacobian columns from Problem::Evaluate: the prior is then
+/// conditioned on its value and carries no information about it (right while it stays constant).
 /// The caller then removes the marginalised blocks (ceres::Problem::RemoveParameterBlock removes
 /// their residual blocks too) and adds the prior (addPrior).
 MarginalizationPrior marginalize(ceres::Problem& problem, const std::vector<double*>& marginalized,
