@@ -57,7 +57,7 @@ void print(const std::string& name, const io::AccuracyScore& s) {
 }
 
 // Issue 9: with the 4-IMU cluster >= 95 % fixed, <= 1 % wrong, horizontal RMS <= 5 cm, roll/pitch
-// <= 0.3 deg, heading <= 1 deg after the first turn. Measured: 358/358 fixed, 0 wrong, 3.5 mm /
+// <= 0.3 deg, heading <= 1 deg after the first turn. Measured: 358/358 fixed, 0 wrong, 3.4 mm /
 // 16 mm; tilt <= 0.032 deg, heading <= 0.14 deg; GNSS-only 358/358, 3.9 / 17 mm.
 TEST(SolveImu, SimDriveClusterBeatsGnssOnlyAndGetsTheAttitude) {
   SLIPGUARD_REQUIRE_SHARED(dir, "sim_drive_a");
@@ -74,7 +74,7 @@ TEST(SolveImu, SimDriveClusterBeatsGnssOnlyAndGetsTheAttitude) {
   EXPECT_LT(imu.horizontalRms, 0.0045);
   EXPECT_LT(imu.verticalRms, 0.019);
   EXPECT_LT(imu.horizontalRms, gnss.horizontalRms);
-  // The 8 s tunnel and the 2 s bridge: 10 IMU-only states (Q 7). Measured: 5.2 mm RMS, 6.7 mm worst.
+  // The 8 s tunnel and the 2 s bridge: 10 IMU-only states (Q 7). Measured: 5.2 mm RMS, 6.6 mm worst.
   EXPECT_EQ(imu.bridged, 10u);
   EXPECT_LT(imu.bridgedHorizontalMax, 0.0085);
   EXPECT_EQ(gnss.bridged, 0u);
@@ -90,7 +90,7 @@ TEST(SolveImu, SimDriveClusterBeatsGnssOnlyAndGetsTheAttitude) {
 }
 
 // GPS L1 only (single frequency, 5-7 satellites): the GNSS-only batch cannot validate a fix;
-// with the cluster it fixes every epoch. Measured: 0 % vs 100 %, h rms 16 mm vs 4.4 mm.
+// with the cluster it fixes every epoch. Measured: 0 % vs 100 %, h rms 15 mm vs 3.7 mm.
 TEST(SolveImu, SimDriveGpsL1FixesOnlyWithTheImu) {
   SLIPGUARD_REQUIRE_SHARED(dir, "sim_drive_a");
   const auto truth = io::readTruthCsv(dir + "/truth.csv");
@@ -109,7 +109,7 @@ TEST(SolveImu, SimDriveGpsL1FixesOnlyWithTheImu) {
   EXPECT_GT(gnss.horizontalRms, 2.0 * imu.horizontalRms);
 }
 
-// One MPU6050 (imu_select: [0]). Measured: 358/358 fixed, 3.6 / 16 mm; tilt <= 0.071 deg,
+// One MPU6050 (imu_select: [0]). Measured: 358/358 fixed, 3.5 / 16 mm; tilt <= 0.072 deg,
 // heading <= 0.30 deg over all epochs, <= 0.078 deg after the first turn.
 TEST(SolveImu, SimDriveSingleImu) {
   SLIPGUARD_REQUIRE_SHARED(dir, "sim_drive_a");
@@ -121,7 +121,7 @@ TEST(SolveImu, SimDriveSingleImu) {
   EXPECT_EQ(s.wrongFixRate, 0.0);
   EXPECT_LT(s.horizontalRms, 0.0045);
   // Through the tunnel one MPU6050 does worse than the cluster (5.2 mm RMS, 6.7 mm worst).
-  // Measured: 7.7 mm RMS, 10.6 mm worst.
+  // Measured: 7.6 mm RMS, 10.4 mm worst.
   EXPECT_EQ(s.bridged, 10u);
   EXPECT_GT(s.bridgedHorizontalRms, 0.0065);
   EXPECT_LT(s.bridgedHorizontalMax, 0.013);
