@@ -58,7 +58,7 @@ void print(const std::string& name, const io::AccuracyScore& s) {
 
 // Issue 9: with the 4-IMU cluster >= 95 % fixed, <= 1 % wrong, horizontal RMS <= 5 cm, roll/pitch
 // <= 0.3 deg, heading <= 1 deg after the first turn. Measured: 358/358 fixed, 0 wrong, 3.4 mm /
-// 16 mm; tilt <= 0.032 deg, heading <= 0.14 deg; GNSS-only 358/358, 3.9 / 17 mm.
+// 16 mm; tilt <= 0.033 deg, heading <= 0.15 deg; GNSS-only 358/358, 3.8 / 16.5 mm.
 TEST(SolveImu, SimDriveClusterBeatsGnssOnlyAndGetsTheAttitude) {
   SLIPGUARD_REQUIRE_SHARED(dir, "sim_drive_a");
   const auto truth = io::readTruthCsv(dir + "/truth.csv");
