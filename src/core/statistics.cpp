@@ -2,6 +2,7 @@
 
 #include "slipguard/core/error.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace slipguard {
@@ -74,6 +75,14 @@ double upperGammaQ(double a, double x) {
   return std::exp(logPrefix) * h;
 }
 }  // namespace
+
+double median(std::vector<double> values) {
+  if (values.empty()) return 0.0;
+  const auto mid = values.begin() + static_cast<std::ptrdiff_t>(values.size() / 2);
+  std::nth_element(values.begin(), mid, values.end());
+  if (values.size() % 2) return *mid;
+  return 0.5 * (*mid + *std::max_element(values.begin(), mid));
+}
 
 double chiSquareUpperQuantile(int dof, double alpha) {
   if (dof < 1) throw Error("chi-square quantile: dof must be at least 1, got " + std::to_string(dof));

@@ -19,14 +19,6 @@ struct Residual {
   double metres, variance;
 };
 
-double median(std::vector<double> values) {
-  const std::size_t n = values.size(), mid = n / 2;
-  std::nth_element(values.begin(), values.begin() + static_cast<std::ptrdiff_t>(mid), values.end());
-  const double upper = values[mid];
-  if (n % 2 == 1) return upper;
-  return 0.5 * (upper + *std::max_element(values.begin(), values.begin() + static_cast<std::ptrdiff_t>(mid)));
-}
-
 }  // namespace
 
 DopplerPhaseScreen::DopplerPhaseScreen(DopplerPhaseScreenOptions options) : options_(options) {

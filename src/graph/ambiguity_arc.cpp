@@ -34,7 +34,7 @@ int AmbiguityArcs::observe(const CarrierSingleDifference& carrier, int epoch, co
     arc.baseCode = carrier.baseCode;
     arc.wavelength = carrier.wavelength;
     arc.start = *start;
-    if (*start == ArcStart::PreScreen) arc.detector = carrier.preScreen->detector;
+    if (*start == ArcStart::PreScreen) arc.preScreen = carrier.preScreen;
     if (it != open_.end()) arc.previous = it->second.arc;
     arc.floatOnly = carrier.floatOnly;
     arc.firstEpoch = epoch;

@@ -155,14 +155,6 @@ void addSetInnovations(const EpochPair& pair, const gnss::DoubleDifferenceSet& s
   }
 }
 
-double median(std::vector<double> v) {
-  const std::size_t n = v.size();
-  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(n / 2), v.end());
-  const double upper = v[n / 2];
-  if (n % 2 == 1) return upper;
-  return 0.5 * (upper + *std::max_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(n / 2)));
-}
-
 SlipCandidate candidate(int arc, int epoch, double statistic, double threshold, double jumpCycles) {
   SlipCandidate c;
   c.arc = arc;

@@ -12,13 +12,6 @@ namespace {
 // First differences needed before the arc's own scatter replaces the model's sigma.
 constexpr int kMinScatterSamples = 10;
 
-double median(std::vector<double> v) {
-  const auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
-  std::nth_element(v.begin(), mid, v.end());
-  if (v.size() % 2) return *mid;
-  return 0.5 * (*mid + *std::max_element(v.begin(), mid));
-}
-
 // The arc's own per-epoch scatter: the MAD of first differences, as a sigma of one value.
 double scatterSigma(const std::vector<double>& s) {
   if (s.size() < 3) return 0.0;

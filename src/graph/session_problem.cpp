@@ -13,6 +13,7 @@
 #include "slipguard/core/earth.h"
 #include "slipguard/core/error.h"
 #include "slipguard/core/frames.h"
+#include "slipguard/core/statistics.h"
 
 #include <algorithm>
 #include <cmath>
@@ -307,25 +308,25 @@ void SessionProblem::addAmbiguityPriors() {
 void SessionProblem::warmStartArcs(const SessionProblem& from) {
   std::map<std::tuple<gnss::SatId, std::string, int>, double> valueAt;
   for (const auto& arc : from.arcs_) valueAt[{arc.sat, arc.code, arc.firstEpoch}] = arc.value;
-  std::vector<int> fresh;
+  std::map<int, std::vector<double>> shifts;  // new arcs -> the shifts that zero their residuals
   for (auto& arc : arcs_) {
     const auto it = valueAt.find({arc.sat, arc.code, arc.firstEpoch});
     if (it != valueAt.end()) arc.value = it->second;
-    else fresh.push_back(arc.id);
+    else shifts[arc.id];
   }
   // A split-off arc: its phase-minus-code start may be cycles off, while the other arcs and the
   // states are already right: the value that centres its carrier residuals is far closer.
-  for (const int id : fresh) {
-    std::vector<double> shifts;
-    for (const auto& f : factors_) {
-      if (f.kind != FactorKind::Carrier || (f.arc != id && f.refArc != id) || f.arc == f.refArc) continue;
-      const double r = evaluate(f).residual / arcs_[id].wavelength;  // cycles, predicted - observed
-      shifts.push_back(f.arc == id ? -r : r);
-    }
-    if (shifts.empty()) continue;
-    std::nth_element(shifts.begin(), shifts.begin() + static_cast<std::ptrdiff_t>(shifts.size() / 2), shifts.end());
-    arcs_[id].value += shifts[shifts.size() / 2];
+  // (One pass over the factors, evaluated before any value moves.)
+  for (const auto& f : factors_) {
+    if (f.kind != FactorKind::Carrier) continue;
+    const auto a = shifts.find(f.arc), b = shifts.find(f.refArc);
+    if (a == shifts.end() && b == shifts.end()) continue;
+    const double r = evaluate(f).residual;  // m, predicted - observed
+    if (a != shifts.end()) a->second.push_back(-r / arcs_[f.arc].wavelength);
+    if (b != shifts.end()) b->second.push_back(r / arcs_[f.refArc].wavelength);
   }
+  for (const auto& [id, s] : shifts)
+    if (!s.empty()) arcs_[id].value += median(s);
 }
 
 void SessionProblem::setRobust(bool robust) {

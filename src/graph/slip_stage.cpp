@@ -86,7 +86,7 @@ struct ArcBreak {
 };
 
 // Every break between consecutive arcs of one satellite and signal, with what caused it.
-std::vector<ArcBreak> arcBreaks(const Session& session, const SessionProblem& problem,
+std::vector<ArcBreak> arcBreaks(const SessionProblem& problem,
                                 const std::map<CarrierKey, CandidateInfo>& candidates, double maxGap,
                                 double maxRepairGap) {
   std::vector<ArcBreak> out;
@@ -103,11 +103,7 @@ std::vector<ArcBreak> arcBreaks(const Session& session, const SessionProblem& pr
         break;
       }
       case ArcStart::LossOfLock: b.why = {"lli", 1, 1}; break;
-      case ArcStart::PreScreen:
-        b.why = {arc.detector, 0, 0};
-        for (const auto& c : session.epochs[static_cast<std::size_t>(arc.firstEpoch)].carriers)
-          if (c.sat == arc.sat && c.code == arc.code && c.preScreen) b.why = {c.preScreen->detector, c.preScreen->statistic, c.preScreen->threshold};
-        break;
+      case ArcStart::PreScreen: b.why = {arc.preScreen->detector, arc.preScreen->statistic, arc.preScreen->threshold}; break;
       default: b.why = {"gap", gap, maxGap}; break;
     }
     b.tried = gap <= maxRepairGap;
@@ -161,7 +157,7 @@ SlipStageResult runSlipStage(Session& session, std::unique_ptr<SessionProblem>& 
   if (breakReceiverWide(session, *problem, candidates) > 0) rebuild("slip_split_receiver_wide");
 
   // 2. Estimate every break's jump; 3. decide jointly.
-  std::vector<ArcBreak> breaks = arcBreaks(session, *problem, candidates, problemOptions.maxGapSeconds, options.maxRepairGapS);
+  std::vector<ArcBreak> breaks = arcBreaks(*problem, candidates, problemOptions.maxGapSeconds, options.maxRepairGapS);
   std::vector<ArcJump> jumps;
   std::vector<std::size_t> jumpOf(breaks.size(), SIZE_MAX);
   for (std::size_t i = 0; i < breaks.size(); ++i)

@@ -71,7 +71,9 @@ TEST(AmbiguityArcs, TheSlipStagesLinkOverridesFlagsAndGaps) {
   c.preScreen = PreScreenFlag{"geometry_free", 0.05, 0.02};
   const int g = arcs.observe(c, 6, t0 + 6.0);
   EXPECT_EQ(arcs[g].start, ArcStart::PreScreen);
-  EXPECT_EQ(arcs[g].detector, "geometry_free");
+  ASSERT_TRUE(arcs[g].preScreen);
+  EXPECT_EQ(arcs[g].preScreen->detector, "geometry_free");
+  EXPECT_DOUBLE_EQ(arcs[g].preScreen->statistic, 0.05);
   EXPECT_EQ(arcs[g].previous, b);
 }
 

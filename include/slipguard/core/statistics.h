@@ -2,6 +2,8 @@
 // Quantiles of the standard normal and chi-square distributions, shared by the Allan
 // confidence intervals (imu/), the slip-detection thresholds (ins/, gnss/) and the slip
 // stage's model tests (graph/).
+#include <vector>
+
 namespace slipguard {
 
 /// z with P(N(0,1) < z) = p, to double precision (Acklam's rational approximation refined by
@@ -10,6 +12,9 @@ double normalQuantile(double p);
 
 /// z with P(|N(0,1)| > z) = alpha (two-sided), i.e. normalQuantile(1 - alpha/2).
 double twoSidedNormalQuantile(double alpha);
+
+/// The median of `values` (the mean of the two middle ones for an even count); 0 when empty.
+double median(std::vector<double> values);
 
 /// x with P(chi2(dof) > x) = alpha, by bisection on the regularised upper incomplete gamma
 /// function Q(dof/2, x/2) (series / continued fraction). Throws slipguard::Error unless

@@ -29,7 +29,7 @@ struct AmbiguityArc {
   std::string code, baseCode;  // rover and base carrier codes
   double wavelength = 0;       // m
   ArcStart start = ArcStart::First;
-  std::string detector;  // PreScreen: the screen that flagged it ("geometry_free", ...)
+  std::optional<PreScreenFlag> preScreen;  // PreScreen: the screen that flagged it, its statistic and threshold
   int previous = -1;     // the arc of the same satellite and signal before this one (-1: none)
   bool floatOnly = false;  // never fixed (its first carrier's floatOnly: a half-cycle slip)
   int firstEpoch = -1, lastEpoch = -1;  // session epoch indices, inclusive
