@@ -21,19 +21,6 @@
 #include <tuple>
 
 namespace slipguard::graph {
-namespace {
-
-using gnss::DdObservable;
-
-// DD of the model terms that do not depend on the rover position: the base ranges (range
-// rates) and the troposphere difference, as the factors' baseTerm.
-double baseTermOf(const SatelliteGeometry& s, const SatelliteGeometry& r, DdObservable observable) {
-  if (observable == DdObservable::Doppler) return s.baseRangeRate - r.baseRangeRate;
-  const double model = (s.roverTroposphere - s.baseTroposphere) - (r.roverTroposphere - r.baseTroposphere);
-  return (s.baseRange - r.baseRange) - model;
-}
-
-}  // namespace
 
 const char* toString(FactorKind kind) {
   switch (kind) {
@@ -120,87 +107,27 @@ void SessionProblem::initialiseStates(const SessionProblem* warmStart) {
 void SessionProblem::addEpochFactors(int k) {
   const SessionEpoch& epoch = session_.epochs[static_cast<std::size_t>(k)];
   NavState& state = states_[static_cast<std::size_t>(k)];
-  const Eigen::Vector3d lever = hasImu() ? options_.imu->leverArm : Eigen::Vector3d::Zero();
   // Arcs first: every carrier single difference of the epoch, the references included.
-  std::map<std::pair<gnss::SatId, std::string>, int> arcOf;
+  ArcOfCarrier arcOf;
   for (const auto& c : epoch.carriers) arcOf[{c.sat, c.code}] = arcs_.observe(c, k, epoch.time);
-
-  for (const auto& set : epoch.sets) {
-    const auto refGeometry = epoch.geometry.find(set.reference);
-    if (refGeometry == epoch.geometry.end()) continue;
-    for (std::size_t i = 0; i < set.size(); ++i) {
-      const auto geometry = epoch.geometry.find(set.sats[i]);
-      if (geometry == epoch.geometry.end()) continue;
-      const Eigen::Index ii = static_cast<Eigen::Index>(i);
-      factors::DdSatellites sats;
-      sats.sat = geometry->second.roverSat;
-      sats.ref = refGeometry->second.roverSat;
-      sats.satVelocity = geometry->second.roverSatVelocity;
-      sats.refVelocity = refGeometry->second.roverSatVelocity;
-      const double observed = set.metres(ii);
-      const double sigma = std::sqrt(set.covarianceMetres(ii, ii));
-      const double baseTerm = baseTermOf(geometry->second, refGeometry->second, set.observable);
-      FactorRecord record;
-      record.epoch = k;
-      record.sat = set.sats[i];
-      record.ref = set.reference;
-      record.signal = set.code;
-      record.sigma = sigma;
-      switch (set.observable) {
-        case DdObservable::Code: {
-          record.kind = FactorKind::Code;
-          const factors::DoubleDifferencedPseudorangeFactor f(sats, observed, baseTerm, sigma);
-          record.block =
-              hasImu() ? problem_->AddResidualBlock(factors::LeverArmPseudorangeFactor::Create(f, lever), codeLoss_.get(),
-                                                    state.position, state.attitude)
-                       : problem_->AddResidualBlock(factors::DoubleDifferencedPseudorangeFactor::Create(sats, observed, baseTerm, sigma),
-                                                    codeLoss_.get(), state.position);
-          break;
-        }
-        case DdObservable::Doppler: {
-          record.kind = FactorKind::Doppler;
-          const factors::DoubleDifferencedDopplerFactor f(sats, observed, baseTerm, sigma);
-          record.block =
-              hasImu() ? problem_->AddResidualBlock(
-                             factors::LeverArmDopplerFactor::Create(f, lever, bodyRate_[static_cast<std::size_t>(k)]),
-                             dopplerLoss_.get(), state.position, state.velocity, state.attitude)
-                       : problem_->AddResidualBlock(factors::DoubleDifferencedDopplerFactor::Create(sats, observed, baseTerm, sigma),
-                                                    dopplerLoss_.get(), state.position, state.velocity);
-          break;
-        }
-        case DdObservable::Carrier: {
-          record.kind = FactorKind::Carrier;
-          record.arc = arcOf.at({set.sats[i], set.code});
-          record.refArc = arcOf.at({set.reference, set.code});
-          const factors::DoubleDifferencedCarrierFactor f(sats, observed, baseTerm, set.wavelength, sigma);
-          record.block =
-              hasImu() ? problem_->AddResidualBlock(factors::LeverArmCarrierFactor::Create(f, lever), carrierLoss_.get(),
-                                                    state.position, state.attitude, ambiguity(record.arc),
-                                                    ambiguity(record.refArc))
-                       : problem_->AddResidualBlock(
-                             factors::DoubleDifferencedCarrierFactor::Create(sats, observed, baseTerm, set.wavelength, sigma),
-                             carrierLoss_.get(), state.position, ambiguity(record.arc), ambiguity(record.refArc));
-          break;
-        }
-      }
-      factors_.push_back(record);
-    }
+  GnssStateBlocks blocks;
+  blocks.position = state.position;
+  blocks.velocity = state.velocity;
+  if (hasImu()) {
+    blocks.attitude = state.attitude;
+    blocks.leverArm = options_.imu->leverArm;
+    blocks.bodyRate = bodyRate_[static_cast<std::size_t>(k)];
   }
+  const GnssLosses losses{codeLoss_.get(), carrierLoss_.get(), dopplerLoss_.get()};
+  for (auto& record : addGnssEpochFactors(*problem_, epoch, k, blocks, losses, arcOf,
+                                          [this](int arc) { return ambiguity(arc); }))
+    factors_.push_back(record);
 }
 
 void SessionProblem::addMotionFactor(int k) {
-  NavState& a = states_[static_cast<std::size_t>(k - 1)];
-  NavState& b = states_[static_cast<std::size_t>(k)];
-  const double dt = b.time - a.time;
-  const Geodetic g = ecefToGeodetic(Eigen::Map<const Eigen::Vector3d>(a.position));
-  const Eigen::Matrix3d R_ecef_enu = rotationEcefToEnu(g.lat, g.lon).transpose();
-  FactorRecord record;
-  record.kind = FactorKind::Motion;
-  record.epoch = k;
-  record.block = problem_->AddResidualBlock(
-      factors::WhiteNoiseAccelerationFactor::Create(dt, options_.motionQHorizontal, options_.motionQVertical, R_ecef_enu),
-      nullptr, a.position, a.velocity, b.position, b.velocity);
-  factors_.push_back(record);
+  factors_.push_back(graph::addMotionFactor(*problem_, states_[static_cast<std::size_t>(k - 1)],
+                                            states_[static_cast<std::size_t>(k)], k, options_.motionQHorizontal,
+                                            options_.motionQVertical));
 }
 
 ceres::CostFunction* SessionProblem::imuFactorFor(int k, const ins::ImuBias& bias) {
@@ -403,21 +330,7 @@ const ceres::LossFunction* SessionProblem::lossOf(FactorKind kind) const {
 }
 
 FactorResidual SessionProblem::evaluate(const FactorRecord& factor) const {
-  double cost = 0;
-  double residuals[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0};
-  problem_->EvaluateResidualBlock(factor.block, false, &cost, residuals, nullptr);
-  FactorResidual out;
-  // Factors of several residuals report the norm of their whitened residual vector.
-  const bool vector = factor.kind == FactorKind::Motion || factor.kind == FactorKind::Imu ||
-                      factor.kind == FactorKind::BiasWalk || factor.kind == FactorKind::StatePrior;
-  out.normalized = vector ? std::sqrt(2.0 * cost) : residuals[0];
-  out.residual = out.normalized * factor.sigma;
-  if (const ceres::LossFunction* loss = lossOf(factor.kind); loss && robust_) {
-    double rho[3];
-    loss->Evaluate(out.normalized * out.normalized, rho);
-    out.weight = rho[1];
-  }
-  return out;
+  return evaluateFactor(*problem_, factor, robust_ ? lossOf(factor.kind) : nullptr);
 }
 
 }  // namespace slipguard::graph

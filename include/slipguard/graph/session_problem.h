@@ -15,6 +15,7 @@
 // epoch-level decisions. The problem stays banded in time: every factor touches the states of
 // one or two consecutive epochs and the arcs observed there.
 #include "slipguard/graph/ambiguity_arc.h"
+#include "slipguard/graph/epoch_factors.h"
 #include "slipguard/graph/imu_alignment.h"
 #include "slipguard/graph/imu_session.h"
 #include "slipguard/graph/session_observations.h"
@@ -28,30 +29,6 @@
 #include <vector>
 
 namespace slipguard::graph {
-
-/// The state at one GNSS epoch: position and velocity (ECEF) of the antenna (GNSS-only) or of
-/// the fused IMU; with an IMU also the attitude body->ECEF (Eigen quaternion order x, y, z, w)
-/// and the biases [gyro rad/s, accel m/s^2] (parameter blocks only in IMU sessions).
-struct NavState {
-  GpsTime time;
-  double position[3] = {0, 0, 0};
-  double velocity[3] = {0, 0, 0};
-  double attitude[4] = {0, 0, 0, 1};
-  double bias[6] = {0, 0, 0, 0, 0, 0};
-};
-
-enum class FactorKind { Code, Carrier, Doppler, Motion, Imu, BiasWalk, StatePrior, AmbiguityPrior, AmbiguityHold };
-const char* toString(FactorKind kind);
-
-struct FactorRecord {
-  FactorKind kind = FactorKind::Code;
-  int epoch = -1;        // state index (the later one for motion factors)
-  gnss::SatId sat, ref;  // satellite pair (DD factors)
-  std::string signal;    // rover code ("C1C", "L1C", "D1C")
-  int arc = -1, refArc = -1;
-  double sigma = 1.0;    // of the unwhitened residual (m, m/s or cycles)
-  ceres::ResidualBlockId block = nullptr;
-};
 
 struct SessionProblemOptions {
   double motionQHorizontal = 1.0, motionQVertical = 0.1;  // m^2/s^3
@@ -71,12 +48,6 @@ struct SessionProblemOptions {
   // point (the first-order correction is then no longer good to a small fraction of a sigma).
   double repreintegrateGyroBias = 2e-4;  // rad/s
   double repreintegrateAccelBias = 0.02; // m/s^2
-};
-
-/// A factor's residual after a solve: unwhitened (its own units), normalised (in sigmas),
-/// and the weight the robust loss gives it (1 inside the quadratic region).
-struct FactorResidual {
-  double residual = 0, normalized = 0, weight = 1;
 };
 
 class SessionProblem {

@@ -1,0 +1,88 @@
+#pragma once
+// The factors of one GNSS epoch and between two states, as both smoothers build them (the batch
+// problem over the whole session, graph/session_problem.h, and the sliding window,
+// graph/window_smoother.h): one function each, so the two modes cannot drift apart.
+#include "slipguard/core/time.h"
+#include "slipguard/gnss/types.h"
+#include "slipguard/graph/session_observations.h"
+
+#include <ceres/ceres.h>
+
+#include <Eigen/Core>
+
+#include <functional>
+#include <map>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace slipguard::graph {
+
+/// The state at one GNSS epoch: position and velocity (ECEF) of the antenna (GNSS-only) or of
+/// the fused IMU; with an IMU also the attitude body->ECEF (Eigen quaternion order x, y, z, w)
+/// and the biases [gyro rad/s, accel m/s^2] (parameter blocks only in IMU sessions).
+struct NavState {
+  GpsTime time;
+  double position[3] = {0, 0, 0};
+  double velocity[3] = {0, 0, 0};
+  double attitude[4] = {0, 0, 0, 1};
+  double bias[6] = {0, 0, 0, 0, 0, 0};
+};
+
+enum class FactorKind { Code, Carrier, Doppler, Motion, Imu, BiasWalk, StatePrior, AmbiguityPrior, AmbiguityHold };
+const char* toString(FactorKind kind);
+
+struct FactorRecord {
+  FactorKind kind = FactorKind::Code;
+  int epoch = -1;        // state index (the later one for motion factors)
+  gnss::SatId sat, ref;  // satellite pair (DD factors)
+  std::string signal;    // rover code ("C1C", "L1C", "D1C")
+  int arc = -1, refArc = -1;
+  double sigma = 1.0;    // of the unwhitened residual (m, m/s or cycles)
+  ceres::ResidualBlockId block = nullptr;
+};
+
+/// A factor's residual after a solve: unwhitened (its own units), normalised (in sigmas),
+/// and the weight the robust loss gives it (1 inside the quadratic region).
+struct FactorResidual {
+  double residual = 0, normalized = 0, weight = 1;
+};
+
+/// Evaluates one factor at the problem's current values; `loss` is its robust loss when active
+/// (nullptr: weight 1).
+FactorResidual evaluateFactor(const ceres::Problem& problem, const FactorRecord& factor,
+                              const ceres::LossFunction* loss);
+
+/// The parameter blocks of one state the GNSS factors act on. GNSS-only: the antenna's position
+/// and velocity (attitude null); with an IMU the fused IMU's, the factors then carry the lever
+/// arm (body frame, IMU -> antenna) and the bias-corrected body rate of the epoch.
+struct GnssStateBlocks {
+  double* position = nullptr;
+  double* velocity = nullptr;
+  double* attitude = nullptr;
+  Eigen::Vector3d leverArm = Eigen::Vector3d::Zero();
+  Eigen::Vector3d bodyRate = Eigen::Vector3d::Zero();
+};
+
+/// The robust losses of the code, carrier and Doppler factors (the problem does not own them).
+struct GnssLosses {
+  ceres::LossFunction* code = nullptr;
+  ceres::LossFunction* carrier = nullptr;
+  ceres::LossFunction* doppler = nullptr;
+};
+
+/// The arc (and its parameter block) of a satellite's carrier of the epoch, by (sat, rover code).
+using ArcOfCarrier = std::map<std::pair<gnss::SatId, std::string>, int>;
+using AmbiguityBlock = std::function<double*(int arc)>;
+
+/// Adds the DD code, carrier and Doppler factors of `epoch` (state index k) to `problem` and
+/// returns their records (carrier factors name their arcs).
+std::vector<FactorRecord> addGnssEpochFactors(ceres::Problem& problem, const SessionEpoch& epoch, int k,
+                                              const GnssStateBlocks& state, const GnssLosses& losses,
+                                              const ArcOfCarrier& arcOf, const AmbiguityBlock& ambiguity);
+
+/// The white-noise-acceleration factor between GNSS-only states a and b (record epoch k = b's).
+FactorRecord addMotionFactor(ceres::Problem& problem, NavState& a, NavState& b, int k, double qHorizontal,
+                             double qVertical);
+
+}  // namespace slipguard::graph

@@ -1,0 +1,128 @@
+#include "slipguard/graph/epoch_factors.h"
+
+#include "factors/antenna_lever_arm.h"
+#include "factors/dd_carrier_factor.h"
+#include "factors/dd_doppler_factor.h"
+#include "factors/dd_pseudorange_factor.h"
+#include "factors/white_noise_acceleration_factor.h"
+#include "slipguard/core/earth.h"
+#include "slipguard/core/frames.h"
+
+#include <cmath>
+
+namespace slipguard::graph {
+namespace {
+
+using gnss::DdObservable;
+
+// DD of the model terms that do not depend on the rover position: the base ranges (range
+// rates) and the troposphere difference, as the factors' baseTerm.
+double baseTermOf(const SatelliteGeometry& s, const SatelliteGeometry& r, DdObservable observable) {
+  if (observable == DdObservable::Doppler) return s.baseRangeRate - r.baseRangeRate;
+  const double model = (s.roverTroposphere - s.baseTroposphere) - (r.roverTroposphere - r.baseTroposphere);
+  return (s.baseRange - r.baseRange) - model;
+}
+
+}  // namespace
+
+std::vector<FactorRecord> addGnssEpochFactors(ceres::Problem& problem, const SessionEpoch& epoch, int k,
+                                              const GnssStateBlocks& state, const GnssLosses& losses,
+                                              const ArcOfCarrier& arcOf, const AmbiguityBlock& ambiguity) {
+  std::vector<FactorRecord> records;
+  for (const auto& set : epoch.sets) {
+    const auto refGeometry = epoch.geometry.find(set.reference);
+    if (refGeometry == epoch.geometry.end()) continue;
+    for (std::size_t i = 0; i < set.size(); ++i) {
+      const auto geometry = epoch.geometry.find(set.sats[i]);
+      if (geometry == epoch.geometry.end()) continue;
+      const Eigen::Index ii = static_cast<Eigen::Index>(i);
+      factors::DdSatellites sats;
+      sats.sat = geometry->second.roverSat;
+      sats.ref = refGeometry->second.roverSat;
+      sats.satVelocity = geometry->second.roverSatVelocity;
+      sats.refVelocity = refGeometry->second.roverSatVelocity;
+      const double observed = set.metres(ii);
+      const double sigma = std::sqrt(set.covarianceMetres(ii, ii));
+      const double baseTerm = baseTermOf(geometry->second, refGeometry->second, set.observable);
+      FactorRecord record;
+      record.epoch = k;
+      record.sat = set.sats[i];
+      record.ref = set.reference;
+      record.signal = set.code;
+      record.sigma = sigma;
+      switch (set.observable) {
+        case DdObservable::Code: {
+          record.kind = FactorKind::Code;
+          const factors::DoubleDifferencedPseudorangeFactor f(sats, observed, baseTerm, sigma);
+          record.block =
+              state.attitude ? problem.AddResidualBlock(factors::LeverArmPseudorangeFactor::Create(f, state.leverArm), losses.code,
+                                                    state.position, state.attitude)
+                       : problem.AddResidualBlock(factors::DoubleDifferencedPseudorangeFactor::Create(sats, observed, baseTerm, sigma),
+                                                    losses.code, state.position);
+          break;
+        }
+        case DdObservable::Doppler: {
+          record.kind = FactorKind::Doppler;
+          const factors::DoubleDifferencedDopplerFactor f(sats, observed, baseTerm, sigma);
+          record.block =
+              state.attitude ? problem.AddResidualBlock(
+                             factors::LeverArmDopplerFactor::Create(f, state.leverArm, state.bodyRate),
+                             losses.doppler, state.position, state.velocity, state.attitude)
+                       : problem.AddResidualBlock(factors::DoubleDifferencedDopplerFactor::Create(sats, observed, baseTerm, sigma),
+                                                    losses.doppler, state.position, state.velocity);
+          break;
+        }
+        case DdObservable::Carrier: {
+          record.kind = FactorKind::Carrier;
+          record.arc = arcOf.at({set.sats[i], set.code});
+          record.refArc = arcOf.at({set.reference, set.code});
+          const factors::DoubleDifferencedCarrierFactor f(sats, observed, baseTerm, set.wavelength, sigma);
+          record.block =
+              state.attitude ? problem.AddResidualBlock(factors::LeverArmCarrierFactor::Create(f, state.leverArm), losses.carrier,
+                                                    state.position, state.attitude, ambiguity(record.arc),
+                                                    ambiguity(record.refArc))
+                       : problem.AddResidualBlock(
+                             factors::DoubleDifferencedCarrierFactor::Create(sats, observed, baseTerm, set.wavelength, sigma),
+                             losses.carrier, state.position, ambiguity(record.arc), ambiguity(record.refArc));
+          break;
+        }
+      }
+      records.push_back(record);
+    }
+  }
+  return records;
+}
+
+FactorRecord addMotionFactor(ceres::Problem& problem, NavState& a, NavState& b, int k, double qHorizontal,
+                             double qVertical) {
+  const double dt = b.time - a.time;
+  const Geodetic g = ecefToGeodetic(Eigen::Map<const Eigen::Vector3d>(a.position));
+  const Eigen::Matrix3d R_ecef_enu = rotationEcefToEnu(g.lat, g.lon).transpose();
+  FactorRecord record;
+  record.kind = FactorKind::Motion;
+  record.epoch = k;
+  record.block = problem.AddResidualBlock(factors::WhiteNoiseAccelerationFactor::Create(dt, qHorizontal, qVertical, R_ecef_enu),
+                                          nullptr, a.position, a.velocity, b.position, b.velocity);
+  return record;
+}
+
+FactorResidual evaluateFactor(const ceres::Problem& problem, const FactorRecord& factor,
+                              const ceres::LossFunction* loss) {
+  double cost = 0;
+  double residuals[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0};
+  problem.EvaluateResidualBlock(factor.block, false, &cost, residuals, nullptr);
+  FactorResidual out;
+  // Factors of several residuals report the norm of their whitened residual vector.
+  const bool vector = factor.kind == FactorKind::Motion || factor.kind == FactorKind::Imu ||
+                      factor.kind == FactorKind::BiasWalk || factor.kind == FactorKind::StatePrior;
+  out.normalized = vector ? std::sqrt(2.0 * cost) : residuals[0];
+  out.residual = out.normalized * factor.sigma;
+  if (loss) {
+    double rho[3];
+    loss->Evaluate(out.normalized * out.normalized, rho);
+    out.weight = rho[1];
+  }
+  return out;
+}
+
+}  // namespace slipguard::graph
