@@ -184,83 +184,109 @@ std::vector<char> bandPriority(char system) {
   }
 }
 
-Session readSession(const io::SolveConfig& config, WarningLog& warnings, const io::ProgressFn& progress) {
-  const gnss::NavigationData nav = gnss::readRinexNavFiles(config.nav, &warnings);
-  const gnss::EphemerisStore store(nav);
-  if (store.keplerCount() == 0)
-    throw Error("no GPS/Galileo/BeiDou/QZSS ephemeris in the navigation file(s)", config.nav.front());
-  gnss::RinexObsReader rover(config.rover, &warnings), base(config.base, &warnings);
-
-  Session session;
-  session.basePosition = config.basePositionEcef.value_or(base.header().approxPosition);
-  if (session.basePosition.norm() < 1.0)
-    throw Error("base position unknown: the base file has no APPROX POSITION XYZ; give base_position_ecef or "
-                "base_position_llh in the config",
-                config.base);
-  if (std::abs(ecefToGeodetic(session.basePosition).h) > 1e5)
-    throw Error("base position is not on the Earth (ellipsoidal height " +
-                    std::to_string(ecefToGeodetic(session.basePosition).h) + " m)",
-                config.path);
-  session.bands = selectBands(rover.header(), base.header(), config.systems, config.frequencies);
-  if (session.bands.empty())
-    throw Error("rover and base track no carrier phase in common of the systems " + config.systems, config.rover);
-  session.interval = rover.header().interval > 0 ? rover.header().interval : 0.0;
-
-  gnss::SppOptions sppOptions;
-  sppOptions.systems = sppSystems(config.systems);
-  sppOptions.elevationMask = config.elevationMaskDeg * constants::kDegToRad;
-  const gnss::SinglePointPositioning spp(store, nav.ionosphere, sppOptions);
-
-  gnss::DoubleDifferenceOptions ddOptions;
-  ddOptions.elevationMask = sppOptions.elevationMask;
-  ddOptions.systems.clear();
-  for (const auto& [system, bands] : session.bands) ddOptions.systems += system;
-  ddOptions.codeSigmaA = ddOptions.codeSigmaB = config.codeSigmaM;
-  ddOptions.carrierSigmaA = ddOptions.carrierSigmaB = config.carrierSigmaM;
-  ddOptions.dopplerSigmaA = ddOptions.dopplerSigmaB = config.dopplerSigmaMps;
-  gnss::DoubleDifferencer differencer(ddOptions);
-  gnss::GeometryFreeScreenOptions gfOptions;
-  gfOptions.carrierSigmaA = gfOptions.carrierSigmaB = config.carrierSigmaM;
-  // Test across the same gaps that keep an arc open (a 30 s file is tested every epoch).
-  gfOptions.maxGap = config.maxGapSeconds > 0 ? config.maxGapSeconds : 1.5 * std::max(rover.header().interval, 1.0);
-  gnss::GeometryFreeScreen screen(gfOptions);
-  gnss::MelbourneWubbenaScreenOptions mwOptions;
-  mwOptions.codeSigmaA = mwOptions.codeSigmaB = config.codeSigmaM;
-  mwOptions.carrierSigmaA = mwOptions.carrierSigmaB = config.carrierSigmaM;
-  mwOptions.maxGap = gfOptions.maxGap;
-  gnss::MelbourneWubbenaScreen mwScreen(mwOptions);
-  gnss::DopplerPhaseScreenOptions dopplerOptions;
-  dopplerOptions.carrierSigmaA = dopplerOptions.carrierSigmaB = config.carrierSigmaM;
-  dopplerOptions.dopplerSigmaA = dopplerOptions.dopplerSigmaB = config.dopplerSigmaMps;
-  dopplerOptions.maxGap = gfOptions.maxGap;
-  gnss::DopplerPhaseScreen dopplerScreen(dopplerOptions);
-
-  const Geodetic baseGeodetic = ecefToGeodetic(session.basePosition);
-  gnss::EpochPairReader pairs(rover, base, ddOptions.timeTolerance);
-  gnss::ObservationEpoch r, b;
+// Everything a session reader holds between epochs: the ephemerides, both RINEX readers
+// (streaming), the single-point positioning, the differencer and the pre-screens' running state.
+struct SessionReader::State {
+  State(const io::SolveConfig& config, WarningLog& warnings)
+      : nav(gnss::readRinexNavFiles(config.nav, &warnings)),
+        store(nav),
+        rover(config.rover, &warnings),
+        base(config.base, &warnings) {}
+  gnss::NavigationData nav;
+  gnss::EphemerisStore store;
+  gnss::RinexObsReader rover, base;
+  std::optional<gnss::SinglePointPositioning> spp;
+  std::optional<gnss::DoubleDifferencer> differencer;
+  std::optional<gnss::GeometryFreeScreen> gfScreen;
+  std::optional<gnss::MelbourneWubbenaScreen> mwScreen;
+  std::optional<gnss::DopplerPhaseScreen> dopplerScreen;
+  std::optional<gnss::EpochPairReader> pairs;
+  double timeTolerance = 0;
+  Geodetic baseGeodetic;
   std::optional<Eigen::Vector3d> lastPosition;
   std::optional<GpsTime> previousTime;
   double shortestStep = 1e9;
   bool anyEphemeris = false, anyCommonSatellite = false;
-  while (pairs.next(r, b)) {
-    if (progress) progress("epochs", pairs.pairs(), 0);
+};
+
+SessionReader::SessionReader(const io::SolveConfig& config, WarningLog& warnings) : config_(config) {
+  auto state = std::make_unique<State>(config, warnings);
+  State& s = *state;
+  if (s.store.keplerCount() == 0)
+    throw Error("no GPS/Galileo/BeiDou/QZSS ephemeris in the navigation file(s)", config.nav.front());
+  session_.basePosition = config.basePositionEcef.value_or(s.base.header().approxPosition);
+  if (session_.basePosition.norm() < 1.0)
+    throw Error("base position unknown: the base file has no APPROX POSITION XYZ; give base_position_ecef or "
+                "base_position_llh in the config",
+                config.base);
+  if (std::abs(ecefToGeodetic(session_.basePosition).h) > 1e5)
+    throw Error("base position is not on the Earth (ellipsoidal height " +
+                    std::to_string(ecefToGeodetic(session_.basePosition).h) + " m)",
+                config.path);
+  session_.bands = selectBands(s.rover.header(), s.base.header(), config.systems, config.frequencies);
+  if (session_.bands.empty())
+    throw Error("rover and base track no carrier phase in common of the systems " + config.systems, config.rover);
+  session_.interval = s.rover.header().interval > 0 ? s.rover.header().interval : 0.0;
+
+  gnss::SppOptions sppOptions;
+  sppOptions.systems = sppSystems(config.systems);
+  sppOptions.elevationMask = config.elevationMaskDeg * constants::kDegToRad;
+  s.spp.emplace(s.store, s.nav.ionosphere, sppOptions);
+
+  gnss::DoubleDifferenceOptions ddOptions;
+  ddOptions.elevationMask = sppOptions.elevationMask;
+  ddOptions.systems.clear();
+  for (const auto& [system, bands] : session_.bands) ddOptions.systems += system;
+  ddOptions.codeSigmaA = ddOptions.codeSigmaB = config.codeSigmaM;
+  ddOptions.carrierSigmaA = ddOptions.carrierSigmaB = config.carrierSigmaM;
+  ddOptions.dopplerSigmaA = ddOptions.dopplerSigmaB = config.dopplerSigmaMps;
+  s.differencer.emplace(ddOptions);
+  s.timeTolerance = ddOptions.timeTolerance;
+  gnss::GeometryFreeScreenOptions gfOptions;
+  gfOptions.carrierSigmaA = gfOptions.carrierSigmaB = config.carrierSigmaM;
+  // Test across the same gaps that keep an arc open (a 30 s file is tested every epoch).
+  gfOptions.maxGap = config.maxGapSeconds > 0 ? config.maxGapSeconds : 1.5 * std::max(s.rover.header().interval, 1.0);
+  s.gfScreen.emplace(gfOptions);
+  gnss::MelbourneWubbenaScreenOptions mwOptions;
+  mwOptions.codeSigmaA = mwOptions.codeSigmaB = config.codeSigmaM;
+  mwOptions.carrierSigmaA = mwOptions.carrierSigmaB = config.carrierSigmaM;
+  mwOptions.maxGap = gfOptions.maxGap;
+  s.mwScreen.emplace(mwOptions);
+  gnss::DopplerPhaseScreenOptions dopplerOptions;
+  dopplerOptions.carrierSigmaA = dopplerOptions.carrierSigmaB = config.carrierSigmaM;
+  dopplerOptions.dopplerSigmaA = dopplerOptions.dopplerSigmaB = config.dopplerSigmaMps;
+  dopplerOptions.maxGap = gfOptions.maxGap;
+  s.dopplerScreen.emplace(dopplerOptions);
+
+  s.baseGeodetic = ecefToGeodetic(session_.basePosition);
+  s.pairs.emplace(s.rover, s.base, ddOptions.timeTolerance);
+  state_ = std::move(state);
+}
+
+SessionReader::~SessionReader() = default;
+
+bool SessionReader::next(SessionEpoch& out) {
+  State& s = *state_;
+  Session& session = session_;
+  gnss::ObservationEpoch r, b;
+  while (s.pairs->next(r, b)) {
     SessionEpoch epoch;
     epoch.time = r.time;
-    if (previousTime) shortestStep = std::min(shortestStep, r.time - *previousTime);
-    previousTime = r.time;
-    const gnss::SppSolution fix = spp.solve(r, lastPosition);
+    if (s.previousTime) s.shortestStep = std::min(s.shortestStep, r.time - *s.previousTime);
+    s.previousTime = r.time;
+    const gnss::SppSolution fix = s.spp->solve(r, s.lastPosition);
     if (fix.valid) {
       epoch.sppValid = true;
       epoch.sppPosition = fix.position;
-      lastPosition = fix.position;
+      s.lastPosition = fix.position;
       if (fix.velocityValid) {
         epoch.velocityValid = true;
         epoch.sppVelocity = fix.velocity;
       }
     } else {
       ++session.sppFailures;
-      if (!lastPosition) continue;  // no position yet to compute elevations from
-      epoch.sppPosition = *lastPosition;
+      if (!s.lastPosition) continue;  // no position yet to compute elevations from
+      epoch.sppPosition = *s.lastPosition;
     }
     const Geodetic roverGeodetic = ecefToGeodetic(epoch.sppPosition);
 
@@ -268,12 +294,12 @@ Session readSession(const io::SolveConfig& config, WarningLog& warnings, const i
     for (const auto& sat : r.satellites) {
       const auto* atBase = b.find(sat.sat);
       if (session.bands.count(sat.sat.systemChar()) == 0) continue;
-      const auto roverState = stateAtTransmit(store, sat, r.time);
-      if (roverState) anyEphemeris = true;
+      const auto roverState = stateAtTransmit(s.store, sat, r.time);
+      if (roverState) s.anyEphemeris = true;
       if (!atBase || !roverState) continue;
-      const auto baseState = stateAtTransmit(store, *atBase, b.time);
+      const auto baseState = stateAtTransmit(s.store, *atBase, b.time);
       if (!baseState) continue;
-      anyCommonSatellite = true;
+      s.anyCommonSatellite = true;
       SatelliteGeometry g;
       g.roverSat = roverState->position;
       g.roverSatVelocity = roverState->velocity;
@@ -284,11 +310,11 @@ Session readSession(const io::SolveConfig& config, WarningLog& warnings, const i
       g.elevation = azimuthElevation(epoch.sppPosition, roverState->position).elevation;
       const double baseElevation = azimuthElevation(session.basePosition, baseState->position).elevation;
       g.roverTroposphere = gnss::saastamoinenDelay(roverGeodetic, g.elevation);
-      g.baseTroposphere = gnss::saastamoinenDelay(baseGeodetic, baseElevation);
+      g.baseTroposphere = gnss::saastamoinenDelay(s.baseGeodetic, baseElevation);
       elevations[sat.sat] = g.elevation;
       epoch.geometry.emplace(sat.sat, g);
     }
-    const auto dd = differencer.process(r, b, elevations);
+    const auto dd = s.differencer->process(r, b, elevations);
     if (!dd) continue;
     for (const auto& set : dd->sets) {
       if (!usesBand(session.bands, static_cast<char>(set.system), set.band)) continue;
@@ -298,35 +324,56 @@ Session readSession(const io::SolveConfig& config, WarningLog& warnings, const i
       }
       epoch.sets.push_back(set);
     }
-    screenGeometryFree(epoch, session, screen);
-    screenMelbourneWubbena(epoch, session, mwScreen);
-    screenDoppler(epoch, session, dopplerScreen);
+    screenGeometryFree(epoch, session, *s.gfScreen);
+    screenMelbourneWubbena(epoch, session, *s.mwScreen);
+    screenDoppler(epoch, session, *s.dopplerScreen);
     if (epoch.sets.empty()) {
       ++session.epochsWithoutDd;
       continue;
     }
-    session.epochs.push_back(std::move(epoch));
+    ++delivered_;
+    out = std::move(epoch);
+    return true;
   }
-  session.roverEpochs = pairs.pairs() + pairs.unmatchedRoverEpochs();
-  session.pairedEpochs = pairs.pairs();
-  if (session.interval <= 0) session.interval = shortestStep < 1e9 ? shortestStep : 1.0;
+  return false;
+}
 
-  if (pairs.pairs() == 0)
-    throw Error("rover and base have no epoch in common (within " + std::to_string(ddOptions.timeTolerance) +
-                    " s): are they from the same session? (base: " + config.base + ")",
-                config.rover);
-  if (!anyEphemeris) {
+std::size_t SessionReader::pairsRead() const { return state_->pairs->pairs(); }
+
+const Session& SessionReader::finish() {
+  State& s = *state_;
+  session_.roverEpochs = s.pairs->pairs() + s.pairs->unmatchedRoverEpochs();
+  session_.pairedEpochs = s.pairs->pairs();
+  if (session_.interval <= 0) session_.interval = s.shortestStep < 1e9 ? s.shortestStep : 1.0;
+  if (s.pairs->pairs() == 0)
+    throw Error("rover and base have no epoch in common (within " + std::to_string(s.timeTolerance) +
+                    " s): are they from the same session? (base: " + config_.base + ")",
+                config_.rover);
+  if (!s.anyEphemeris) {
     std::string span = "";
-    if (const auto toe = store.toeSpan())
+    if (const auto toe = s.store.toeSpan())
       span = " (ephemerides span " + toe->first.toCalendarString(0) + " to " + toe->second.toCalendarString(0) + " GPST)";
     throw Error("no broadcast ephemeris is valid at any epoch of the session" + span +
                     ": is the navigation file for another day?",
-                config.nav.front());
+                config_.nav.front());
   }
-  if (!anyCommonSatellite || session.epochs.empty())
+  if (!s.anyCommonSatellite || delivered_ == 0)
     throw Error("rover and base have no satellite in common above the elevation mask with a usable signal of " +
-                    config.systems + " (" + std::to_string(pairs.pairs()) + " common epochs)",
-                config.rover);
+                    config_.systems + " (" + std::to_string(s.pairs->pairs()) + " common epochs)",
+                config_.rover);
+  return session_;
+}
+
+Session readSession(const io::SolveConfig& config, WarningLog& warnings, const io::ProgressFn& progress) {
+  SessionReader reader(config, warnings);
+  SessionEpoch epoch;
+  std::vector<SessionEpoch> epochs;
+  while (reader.next(epoch)) {
+    if (progress) progress("epochs", reader.pairsRead(), 0);
+    epochs.push_back(std::move(epoch));
+  }
+  Session session = reader.finish();
+  session.epochs = std::move(epochs);
   return session;
 }
 

@@ -26,6 +26,7 @@
 
 #include <limits>
 #include <map>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -94,6 +95,34 @@ struct Session {
 /// Bands of each system in the order `frequencies: N` takes them (the first N that both
 /// receivers track): GPS/QZSS L1, L2, L5; Galileo E1, E5b, E5a; BeiDou B1I, B2I, B3I.
 std::vector<char> bandPriority(char system);
+
+/// The session of `config` one epoch at a time (the window mode's streaming input): the RINEX
+/// files are read incrementally, so memory does not grow with the session; the navigation
+/// files are read whole at construction (a day of broadcast ephemerides is small).
+/// The constructor throws slipguard::Error for the header-level problems readSession names.
+class SessionReader {
+ public:
+  SessionReader(const io::SolveConfig& config, WarningLog& warnings);
+  ~SessionReader();
+  SessionReader(const SessionReader&) = delete;
+  SessionReader& operator=(const SessionReader&) = delete;
+
+  /// The next paired epoch with at least one double difference; false at the end of either file.
+  bool next(SessionEpoch& epoch);
+  /// Base position, bands and interval (known after construction), counts so far; no epochs.
+  const Session& session() const { return session_; }
+  std::size_t pairsRead() const;
+  /// After the last next(): the counts, and the session-level errors of readSession (no common
+  /// epoch, no valid ephemeris, no common satellite); returns the session without epochs.
+  const Session& finish();
+
+ private:
+  struct State;
+  io::SolveConfig config_;
+  Session session_;
+  std::unique_ptr<State> state_;
+  std::size_t delivered_ = 0;
+};
 
 /// Reads and prepares the session of `config`. Throws slipguard::Error (naming the file) when
 /// rover and base have no common epoch or no common satellite, when no ephemeris is valid at
