@@ -19,27 +19,29 @@ std::string fmt(const char* format, double v) {
   return buf;
 }
 
+}  // namespace
+
 Eigen::Matrix3d enuCovariance(const EpochSolution& e) {
   const Geodetic g = ecefToGeodetic(e.position);
   const Eigen::Matrix3d R = rotationEcefToEnu(g.lat, g.lon);
   return R * e.positionCovariance * R.transpose();
 }
 
-}  // namespace
+io::PosRecord posRecordOf(const EpochSolution& e) {
+  io::PosRecord r;
+  r.time = e.time;
+  r.ecef = e.position;
+  r.quality = e.quality;
+  r.satellites = e.satellites;
+  io::setPosCovariance(r, enuCovariance(e));
+  r.ratio = e.quality == 1 ? e.ratio : 0.0;
+  return r;
+}
 
 void writeSolutionPos(std::ostream& out, const SmootherResult& result, const io::SolveConfig& config) {
   std::vector<io::PosRecord> records;
   records.reserve(result.epochs.size());
-  for (const auto& e : result.epochs) {
-    io::PosRecord r;
-    r.time = e.time;
-    r.ecef = e.position;
-    r.quality = e.quality;
-    r.satellites = e.satellites;
-    io::setPosCovariance(r, enuCovariance(e));
-    r.ratio = e.quality == 1 ? e.ratio : 0.0;
-    records.push_back(r);
-  }
+  for (const auto& e : result.epochs) records.push_back(posRecordOf(e));
   std::vector<std::string> header{"program   : slipguard " SLIPGUARD_VERSION " solve (batch factor-graph smoother)",
                                   "inp file  : " + config.rover, "inp file  : " + config.base};
   for (const auto& n : config.nav) header.push_back("inp file  : " + n);

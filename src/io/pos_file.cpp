@@ -47,11 +47,9 @@ void setPosCovariance(PosRecord& r, const Eigen::Matrix3d& c, PosFormat format) 
   r.sdun = signedRoot(c(2, 0));
 }
 
-void writePos(std::ostream& out, const std::vector<PosRecord>& records, PosFormat format,
-              const std::vector<std::string>& headerLines) {
+void writePosHeader(std::ostream& out, PosFormat format, const std::vector<std::string>& headerLines) {
   for (const auto& line : headerLines) out << "% " << line << "\n";
   out << "%\n";
-  char buf[256];
   if (format == PosFormat::LatLonHeight) {
     out << "% (lat/lon/height=WGS84/ellipsoidal,Q=1:fix,2:float,3:sbas,4:dgps,5:single,6:ppp,7:dr,ns=# of satellites)\n";
     out << "%  GPST                  latitude(deg) longitude(deg)  height(m)   Q  ns   sdn(m)   sde(m)   sdu(m)"
@@ -61,20 +59,28 @@ void writePos(std::ostream& out, const std::vector<PosRecord>& records, PosForma
     out << "%  GPST                      x-ecef(m)      y-ecef(m)      z-ecef(m)   Q  ns   sdx(m)   sdy(m)   sdz(m)"
            "  sdxy(m)  sdyz(m)  sdzx(m) age(s)  ratio\n";
   }
-  for (const auto& r : records) {
-    const std::string t = r.time.toCalendarString(3);
-    if (format == PosFormat::LatLonHeight) {
-      const Geodetic g = ecefToGeodetic(r.ecef);
-      std::snprintf(buf, sizeof buf, "%s %14.9f %14.9f %10.4f %3d %3d %8.4f %8.4f %8.4f %8.4f %8.4f %8.4f %6.2f %6.1f\n",
-                    t.c_str(), g.lat * constants::kRadToDeg, g.lon * constants::kRadToDeg, g.h, r.quality,
-                    r.satellites, r.sdn, r.sde, r.sdu, r.sdne, r.sdeu, r.sdun, r.age, r.ratio);
-    } else {
-      std::snprintf(buf, sizeof buf, "%s %14.4f %14.4f %14.4f %3d %3d %8.4f %8.4f %8.4f %8.4f %8.4f %8.4f %6.2f %6.1f\n",
-                    t.c_str(), r.ecef.x(), r.ecef.y(), r.ecef.z(), r.quality, r.satellites, r.sdn, r.sde, r.sdu,
-                    r.sdne, r.sdeu, r.sdun, r.age, r.ratio);
-    }
-    out << buf;
+}
+
+void writePosRecord(std::ostream& out, const PosRecord& r, PosFormat format) {
+  char buf[256];
+  const std::string t = r.time.toCalendarString(3);
+  if (format == PosFormat::LatLonHeight) {
+    const Geodetic g = ecefToGeodetic(r.ecef);
+    std::snprintf(buf, sizeof buf, "%s %14.9f %14.9f %10.4f %3d %3d %8.4f %8.4f %8.4f %8.4f %8.4f %8.4f %6.2f %6.1f\n",
+                  t.c_str(), g.lat * constants::kRadToDeg, g.lon * constants::kRadToDeg, g.h, r.quality, r.satellites,
+                  r.sdn, r.sde, r.sdu, r.sdne, r.sdeu, r.sdun, r.age, r.ratio);
+  } else {
+    std::snprintf(buf, sizeof buf, "%s %14.4f %14.4f %14.4f %3d %3d %8.4f %8.4f %8.4f %8.4f %8.4f %8.4f %6.2f %6.1f\n",
+                  t.c_str(), r.ecef.x(), r.ecef.y(), r.ecef.z(), r.quality, r.satellites, r.sdn, r.sde, r.sdu, r.sdne,
+                  r.sdeu, r.sdun, r.age, r.ratio);
   }
+  out << buf;
+}
+
+void writePos(std::ostream& out, const std::vector<PosRecord>& records, PosFormat format,
+              const std::vector<std::string>& headerLines) {
+  writePosHeader(out, format, headerLines);
+  for (const auto& r : records) writePosRecord(out, r, format);
 }
 
 void writePosFile(const std::string& path, const std::vector<PosRecord>& records, PosFormat format,

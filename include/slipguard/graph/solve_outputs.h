@@ -13,6 +13,7 @@
 #include "slipguard/core/warnings.h"
 #include "slipguard/graph/batch_smoother.h"
 #include "slipguard/io/json_writer.h"
+#include "slipguard/io/pos_file.h"
 
 #include <iosfwd>
 #include <string>
@@ -22,6 +23,11 @@ namespace slipguard::graph {
 struct SolveTimings {
   double readSeconds = 0, buildSeconds = 0, solveSeconds = 0, totalSeconds = 0;
 };
+
+/// The ENU (rows e, n, u) covariance of an epoch's position.
+Eigen::Matrix3d enuCovariance(const EpochSolution& e);
+/// The solution.pos row of an epoch (the ratio only where fixed).
+io::PosRecord posRecordOf(const EpochSolution& e);
 
 void writeSolutionPos(std::ostream& out, const SmootherResult& result, const io::SolveConfig& config);
 void writeStatesCsv(std::ostream& out, const SmootherResult& result);

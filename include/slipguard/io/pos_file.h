@@ -32,6 +32,10 @@ void setPosCovariance(PosRecord& record, const Eigen::Matrix3d& covariance);
 /// one (rows x, y, z) for Ecef, whose columns are sdx sdy sdz sdxy sdyz sdzx (RTKLIB outecef()).
 void setPosCovariance(PosRecord& record, const Eigen::Matrix3d& covariance, PosFormat format);
 
+/// The pieces of writePos, for a file written one epoch at a time (the window mode).
+void writePosHeader(std::ostream& out, PosFormat format, const std::vector<std::string>& headerLines);
+void writePosRecord(std::ostream& out, const PosRecord& record, PosFormat format);
+
 /// Writes a .pos file: `%` header lines (`headerLines` each prefixed by "% "), the column line,
 /// then one row per record; GPST `yyyy/mm/dd hh:mm:ss.sss`.
 void writePos(std::ostream& out, const std::vector<PosRecord>& records, PosFormat format,
