@@ -66,14 +66,19 @@ factors::MarginalizationPriorFactor* MarginalizationPrior::createFactor() const 
 
 std::vector<ceres::ResidualBlockId> residualBlocksTouching(const ceres::Problem& problem,
                                                            const std::vector<double*>& blocks) {
-  std::vector<ceres::ResidualBlockId> out;
-  std::set<ceres::ResidualBlockId> seen;
+  std::set<ceres::ResidualBlockId> touching;
   for (double* block : blocks) {
     std::vector<ceres::ResidualBlockId> ids;
     problem.GetResidualBlocksForParameterBlock(block, &ids);
-    for (auto id : ids)
-      if (seen.insert(id).second) out.push_back(id);
+    touching.insert(ids.begin(), ids.end());
   }
+  // In the problem's own order: the per-block lists come from hash sets (with fast removal), whose
+  // order depends on addresses; the sums of the Schur complement would then differ in rounding
+  // from run to run, and a decision near its threshold with them.
+  std::vector<ceres::ResidualBlockId> all, out;
+  problem.GetResidualBlocks(&all);
+  for (auto id : all)
+    if (touching.count(id)) out.push_back(id);
   return out;
 }
 

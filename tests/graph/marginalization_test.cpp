@@ -176,7 +176,7 @@ TEST(Marginalization, LinearChainEqualsFullSolve) {
   for (int i = 0; i < k; ++i) gone.push_back(reduced.x[i].data());
   const MarginalizationPrior prior = marginalizeAndReplace(reduced.problem, gone);
   // The prior is on the blocks the marginalised ones were tied to, at full rank.
-  EXPECT_EQ(prior.keptBlocks, (std::vector<double*>{reduced.x[8].data(), reduced.x[6].data(), reduced.x[4].data()}));
+  EXPECT_EQ(prior.keptBlocks, (std::vector<double*>{reduced.x[4].data(), reduced.x[6].data(), reduced.x[8].data()}));
   EXPECT_EQ(prior.J0.rows(), 9);
   EXPECT_EQ(prior.marginalizedRank, 12);
   solve(reduced.problem);

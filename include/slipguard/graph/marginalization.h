@@ -32,7 +32,7 @@ struct MarginalizationOptions {
 };
 
 struct MarginalizationPrior {
-  std::vector<double*> keptBlocks;  // the blocks the prior is on, in the factor's order
+  std::vector<double*> keptBlocks;  // the blocks the prior is on, as the residual blocks first name them
   std::vector<factors::MarginalizationPriorFactor::Block> blocks;  // their kind and x0
   Eigen::MatrixXd J0;               // rank x (tangent size of the kept blocks)
   Eigen::VectorXd r0;               // rank
@@ -45,7 +45,7 @@ struct MarginalizationPrior {
   factors::MarginalizationPriorFactor* createFactor() const;
 };
 
-/// Every residual block of `problem` that touches one of `blocks`, each once.
+/// Every residual block of `problem` that touches one of `blocks`, each once, in the problem's order.
 std::vector<ceres::ResidualBlockId> residualBlocksTouching(const ceres::Problem& problem,
                                                            const std::vector<double*>& blocks);
 
