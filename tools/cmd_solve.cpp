@@ -5,9 +5,11 @@
 
 #include "slipguard/core/error.h"
 #include "slipguard/graph/solve_run.h"
+#include "slipguard/graph/window_run.h"
 #include "slipguard/io/solve_config.h"
 
 #include <cstdio>
+#include <iostream>
 #include <filesystem>
 #include <memory>
 #include <string>
@@ -24,6 +26,7 @@ struct SolveCliOptions {
   bool noImu = false;
   std::vector<int> imuSelect;
   bool plots = false;
+  bool realtime = false;
 };
 
 void runSolveCommand(const SolveCliOptions& o) {
@@ -36,20 +39,31 @@ void runSolveCommand(const SolveCliOptions& o) {
     if (config.imu.empty()) throw Error("--imu-select needs imu and cluster in the config", o.config);
     config.imuSelect = o.imuSelect;
   }
+  if (o.realtime && config.mode != "window") throw Error("--realtime needs --mode window (or mode: window)", o.config);
   WarningLog warnings;
-  const graph::SolveRunReport r = graph::runSolve(config, warnings, cli::progressFor("solve"));
+  const bool window = config.mode == "window";
+  const graph::SolveRunReport r =
+      window ? graph::runWindowSolve(config, warnings, {o.realtime, o.realtime ? &std::cout : nullptr})
+             : graph::runSolve(config, warnings, cli::progressFor("solve"));
   const std::size_t gnssEpochs = r.epochs - r.bridgedEpochs;
   std::printf("solve: %zu epochs: %zu fixed (%.1f %%), %zu float, %zu code only", gnssEpochs, r.fixedEpochs,
               gnssEpochs ? 100.0 * r.fixedEpochs / gnssEpochs : 0.0, r.floatEpochs, r.codeOnlyEpochs);
   if (r.bridgedEpochs) std::printf("; %zu IMU-only in GNSS gaps (Q 7)", r.bridgedEpochs);
   std::printf("\n");
-  std::printf("solve: %zu ambiguity arcs, %zu of %zu DD ambiguities fixed (ratio %.1f)%s%s\n", r.arcs,
-              r.fixedAmbiguities, r.ddAmbiguities, r.ratio, r.fixingReason.empty() ? "" : ": ",
-              r.fixingReason.c_str());
+  if (window)
+    std::printf("solve: window: %zu ambiguity arcs, %zu DD holds (fix and hold)\n", r.arcs, r.fixedAmbiguities);
+  else
+    std::printf("solve: %zu ambiguity arcs, %zu of %zu DD ambiguities fixed (ratio %.1f)%s%s\n", r.arcs,
+                r.fixedAmbiguities, r.ddAmbiguities, r.ratio, r.fixingReason.empty() ? "" : ": ",
+                r.fixingReason.c_str());
   if (!r.converged) std::printf("solve: WARNING: the solver did not converge (see summary.json)\n");
   if (warnings.total() > 0) std::printf("solve: %s\n", warnings.summary().c_str());
-  std::printf("solve: wrote %s/{solution.pos,states.csv,residuals.csv,ambiguities.csv,summary.json} in %.2f s\n",
-              config.outputDir.c_str(), r.totalSeconds);
+  if (window)
+    std::printf("solve: wrote %s/{solution.pos,solution_lagged.pos,slips.csv,summary.json} in %.2f s\n",
+                config.outputDir.c_str(), r.totalSeconds);
+  else
+    std::printf("solve: wrote %s/{solution.pos,states.csv,residuals.csv,ambiguities.csv,slips.csv,summary.json} in %.2f s\n",
+                config.outputDir.c_str(), r.totalSeconds);
   if (o.plots) {
     const std::string dir = config.outputDir;
     if (cli::runPlotScript("plot_solution.py", {dir}))
@@ -60,7 +74,7 @@ void runSolveCommand(const SolveCliOptions& o) {
 void setupSolve(CLI::App& app) {
   auto o = std::make_shared<SolveCliOptions>();
   CLI::App* cmd = app.add_subcommand(
-      "solve", "Factor-graph RTK smoother over a whole session (batch): DD code/carrier/Doppler factors, ambiguity "
+      "solve", "Factor-graph RTK smoother over a whole session (batch) or a sliding window (--mode window): DD code/carrier/Doppler factors, ambiguity "
                "arcs, LAMBDA fixing with the batch covariance; writes solution.pos, states.csv, residuals.csv, "
                "ambiguities.csv, summary.json");
   cmd->add_option("config", o->config, "Solve configuration YAML (keys: DESIGN.md, data/solve_example.yaml)")
@@ -74,6 +88,8 @@ void setupSolve(CLI::App& app) {
   cmd->add_option("--imu-select", o->imuSelect, "IMU ids of the cluster to fuse, e.g. 0,1,2,3 or 0 (overrides imu_select)")
       ->delimiter(',')
       ->excludes(noImu);
+  cmd->add_flag("--realtime", o->realtime,
+                "Window mode: pace the input at its own epoch rate and print each epoch's solution (a live demo)");
   cmd->add_flag("--plots", o->plots, "Also write solution.png (tools/plot_solution.py, needs python3-matplotlib)");
   cmd->callback([o] { runSolveCommand(*o); });
 }

@@ -22,8 +22,8 @@ bool overlap(const AmbiguityArc& a, const AmbiguityArc& b) {
   return a.firstEpoch <= b.lastEpoch && b.firstEpoch <= a.lastEpoch;
 }
 
-// Wide-lane pairs: the DD of satellites (i, r) on the system's first band and the DD of the
-// same satellites on its second band, over overlapping arcs.
+}  // namespace
+
 std::vector<std::pair<int, int>> wideLanePairs(const std::vector<DdAmbiguity>& dds, const AmbiguityArcs& arcs,
                                                const std::map<char, std::vector<char>>& bands) {
   std::vector<std::pair<int, int>> pairs;
@@ -47,7 +47,6 @@ std::vector<std::pair<int, int>> wideLanePairs(const std::vector<DdAmbiguity>& d
   return pairs;
 }
 
-}  // namespace
 
 AmbiguityFixing resolveBatchAmbiguities(SessionProblem& problem, const gnss::AmbiguityResolutionOptions& options) {
   const auto start = std::chrono::steady_clock::now();

@@ -3,6 +3,7 @@
 #include "slipguard/core/error.h"
 #include "slipguard/graph/imu_session.h"
 #include "slipguard/graph/solve_outputs.h"
+#include "slipguard/graph/window_run.h"
 
 #include <chrono>
 #include <optional>
@@ -61,9 +62,8 @@ void insertImuBridgeEpochs(Session& session, double maxGapS) {
 }  // namespace
 
 SolveRunReport runSolve(const io::SolveConfig& config, WarningLog& warnings, const io::ProgressFn& progress) {
-  if (config.mode != "batch")
-    throw Error("mode '" + config.mode + "' is not available yet: only 'batch' is built (the sliding window is issue 11)",
-                config.path);
+  if (config.mode == "window") return runWindowSolve(config, warnings);
+  if (config.mode != "batch") throw Error("unknown mode '" + config.mode + "' (batch or window)", config.path);
   const auto start = std::chrono::steady_clock::now();
   SolveTimings timings;
   Session session = readSession(config, warnings, progress);

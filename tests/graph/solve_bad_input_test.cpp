@@ -100,7 +100,8 @@ TEST(SolveBadInput, MissingFileAndUnknownKey) {
   EXPECT_NE(solveError(files + "nav: " + nagoya + "/missing.nav\n").find("file not found"), std::string::npos);
   EXPECT_NE(solveError(files + "nav: " + nagoya + "/base.nav\nelevation_mask: 10\n").find("unknown key 'elevation_mask'"),
             std::string::npos);
-  EXPECT_NE(solveError(files + "nav: " + nagoya + "/base.nav\nmode: window\n").find("only 'batch'"), std::string::npos);
+  EXPECT_NE(solveError(files + "nav: " + nagoya + "/base.nav\nmode: sliding\n").find("expected batch or window"),
+            std::string::npos);
 }
 
 TEST(SolveBadInput, NonConvergenceIsReportedAndClaimsNoFix) {

@@ -13,9 +13,11 @@
 #include "slipguard/gnss/ambiguity_resolution.h"
 #include "slipguard/graph/session_problem.h"
 
+#include <map>
 #include <optional>
 #include <set>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace slipguard::graph {
@@ -37,6 +39,11 @@ struct AmbiguityFixing {
   double ratio = 0, successRate = 0;
   double seconds = 0;            // covariance + search time
 };
+
+/// Wide-lane pairs (indices into `dds`): the DD of satellites (i, r) on the system's first band
+/// and the DD of the same satellites on its second band, over overlapping arcs.
+std::vector<std::pair<int, int>> wideLanePairs(const std::vector<DdAmbiguity>& dds, const AmbiguityArcs& arcs,
+                                               const std::map<char, std::vector<char>>& bands);
 
 /// Resolves the DD ambiguities of the solved float problem (does not change it).
 AmbiguityFixing resolveBatchAmbiguities(SessionProblem& problem, const gnss::AmbiguityResolutionOptions& options);

@@ -1,0 +1,160 @@
+#pragma once
+// The sliding-window smoother (`mode: window`): the factors of the batch problem (graph/
+// epoch_factors.h), added one epoch at a time to a fixed-lag window of the last `windowSeconds`.
+//
+// Per epoch (add()):
+//   1. a new state, predicted from the one before (position + velocity dt), or the SPP at the
+//      start; new ambiguity arcs (LLI, pre-screen flag, gap: graph/ambiguity_arc.h) get the value
+//      that zeroes their carrier residual at the prediction, and the weak 100-cycle prior;
+//   2. its DD code, carrier and Doppler factors and the motion factor to the state before;
+//   3. a robust solve within a time and iteration budget (the first epoch plain first);
+//   4. slips the pre-screens missed: a carrier of the new epoch whose residual is beyond the
+//      test threshold while its satellite's other DDs agree starts a new arc, and where the jump
+//      between the old arc and the new one is determined to an integer (its sigma from the window)
+//      the two are tied by that integer (repaired) instead;
+//   5. the window's information matrix (Jacobian of every residual at the solution, dense: the
+//      window is small) gives the marginal covariance of the head position and the arcs;
+//      integer resolution of the DDs not yet held (LAMBDA wide-lane first, ratio and success
+//      rate, partial), fix-and-hold: validated DDs get hold factors, kept while the arcs live;
+//      a hold that raises the cost beyond its chi-square bound is taken back;
+//   6. the head solution: fixed where held DDs of more than minFixedPerEpoch satellites observe it
+//      (as batch mode), float, or code only;
+//   7. states older than the window are marginalised (graph/marginalization.h: Schur complement
+//      into one linear prior with first-estimate Jacobians), with the arcs no later state observes;
+//      their smoothed ("lagged") solution is kept.
+// With a window longer than the session nothing is marginalised and the final states are the
+// batch problem's float solution (same factors, same values).
+#include "slipguard/graph/batch_smoother.h"
+#include "slipguard/graph/imu_session.h"
+#include "slipguard/graph/epoch_factors.h"
+#include "slipguard/graph/marginalization.h"
+
+#include <ceres/ceres.h>
+#include <ceres/manifold.h>
+
+#include <Eigen/Geometry>
+
+#include <deque>
+#include <memory>
+#include <optional>
+#include <vector>
+
+namespace slipguard::graph {
+
+struct WindowOptions {
+  SmootherOptions smoother;           // factor tuning, integer resolution, fixed-epoch tests
+  double windowSeconds = 10.0;
+  int maxIterations = 10;             // per epoch
+  double maxSolverSeconds = 0.0;      // per solve (Ceres' wall-clock limit; 0: none, so results do
+                                      // not depend on the machine's speed: the iterations bound it)
+  bool slipRepair = true;
+  bool fixAmbiguities = true;         // false: float only (tests compare with the batch float solve)
+  double slipThresholdSigma = 6.0;    // |normalised carrier residual| of a slipped carrier
+  double slipRepairMaxSigma = 0.1;    // cycles: the jump must be determined this well to be repaired
+  // IMU sessions (options.smoother.problem.imu set; it must outlive the smoother): the states
+  // carry attitude and biases, consecutive states are tied by the preintegrated IMU factor and
+  // the bias random walk, each new state is the IMU's prediction from the one before, and the
+  // first starts at this attitude (body -> ECEF) and bias, with the batch's weak priors on them.
+  Eigen::Quaterniond initialAttitude = Eigen::Quaterniond::Identity();
+  ins::ImuBias initialBias = ins::ImuBias::Zero();
+};
+
+/// A break of an arc whose earlier arc was still in the window (an LLI, a pre-screen flag, a gap,
+/// or the window's own residual test: detector "window_residual") and what became of it.
+struct WindowSlip {
+  SlipDecisionRecord decision;  // status new_arc until repaired
+  int epochIndex = 0;           // epoch counter of the new arc's first epoch
+  int repairLatencyEpochs = -1; // epochs from the slip to the repair (0: at its own epoch)
+};
+
+struct WindowStatistics {
+  std::size_t epochs = 0, marginalized = 0, arcs = 0, holds = 0, holdsTakenBack = 0;
+  std::size_t fixingAttempts = 0, fixingValidated = 0, solvesNotConverged = 0, covarianceFailures = 0;
+  std::size_t outliersDownWeighted = 0;
+  int maxPriorRows = 0;
+};
+
+class WindowSmoother {
+ public:
+  /// `session` gives the base position, bands and interval (no epochs needed).
+  WindowSmoother(const Session& session, const WindowOptions& options);
+  ~WindowSmoother();
+  WindowSmoother(const WindowSmoother&) = delete;
+  WindowSmoother& operator=(const WindowSmoother&) = delete;
+
+  /// Adds the next epoch (later than the one before), solves, fixes, marginalises; returns the
+  /// head state's solution. An epoch marked imuOnly (a GNSS gap of an IMU session, or a rover
+  /// epoch without base) gets a state with the IMU factors alone: its prediction, Q = 7.
+  EpochSolution add(const SessionEpoch& epoch);
+  /// The smoothed solutions of the states that left the window since the last call.
+  std::vector<EpochSolution> takeLagged();
+  /// At the end of the input: the states still in the window, as lagged solutions.
+  std::vector<EpochSolution> finish();
+
+  const WindowStatistics& statistics() const { return stats_; }
+  const std::vector<WindowSlip>& slips() const { return slips_; }
+  std::size_t statesInWindow() const { return window_.size(); }
+  /// Every arc so far (values as last solved, or as marginalised), its first and last epoch's
+  /// time, and its fixed class: arcs of one class have differences held at integers (the class
+  /// is named by its lowest arc id).
+  const AmbiguityArcs& arcs() const { return arcs_; }
+  std::pair<GpsTime, GpsTime> arcSpan(int arc) const { return arcSpan_.at(static_cast<std::size_t>(arc)); }
+  int fixedClassOf(int arc) const { return classOf(arc); }
+  /// Test access: the current problem.
+  ceres::Problem& problem() { return *problem_; }
+
+ private:
+  struct Slot;
+  struct Linearization;
+  struct Hold {  // a DD (or a repaired slip: new arc - old arc) held at an integer
+    int arc, refArc;
+    ceres::ResidualBlockId block;
+  };
+  struct PendingSlip {  // an arc that may continue an earlier one of its carrier
+    int arc, previous;
+    std::size_t slip;  // index into slips_
+  };
+  void addState(const SessionEpoch& epoch);
+  void addImuState(Slot& slot);
+  bool hasImu() const { return options_.smoother.problem.imu != nullptr; }
+  GnssStateBlocks gnssBlocks(Slot& slot) const;
+  Eigen::Vector3d bodyRateOf(const Slot& slot) const;
+  void addArcs(Slot& slot, std::vector<int>& newArcs);
+  void addArcBlock(int arc, std::optional<SlipDecisionRecord> slip);
+  void initialiseNewArcs(const Slot& slot, const std::vector<int>& newArcs);
+  void solve();
+  void detectSlips(Slot& slot);
+  bool linearize(Linearization& out);
+  void decidePendingSlips(const Linearization& lin);
+  /// True when it solved the problem again (it added holds, kept or took back).
+  bool resolveAmbiguities(const Linearization& lin);
+  ceres::ResidualBlockId addHold(int arc, int refArc, double integer);
+  /// `current`: the slot's covariance is from the latest linearisation (else never fixed).
+  EpochSolution solutionOf(const Slot& slot, bool current) const;
+  void marginalizeOldest();
+  int classOf(int arc) const;
+  void join(int a, int b);
+  void setRobust(bool robust);
+  FactorResidual evaluate(const FactorRecord& record) const;
+
+  WindowOptions options_;
+  Session session_;  // header only (base, bands, interval)
+  AmbiguityArcs arcs_;
+  std::vector<bool> arcInProblem_;
+  std::vector<std::pair<GpsTime, GpsTime>> arcSpan_;
+  std::vector<int> fixedClass_;  // union-find over arcs: arcs whose differences are held at integers
+  std::unique_ptr<ceres::LossFunctionWrapper> codeLoss_, carrierLoss_, dopplerLoss_;
+  ceres::EigenQuaternionManifold quaternionManifold_;  // every attitude block's; outlives the problem
+  std::unique_ptr<ceres::Problem> problem_;
+  std::deque<std::unique_ptr<Slot>> window_;
+  std::vector<EpochSolution> lagged_;
+  std::vector<WindowSlip> slips_;
+  std::vector<Hold> holds_;
+  std::vector<PendingSlip> pending_;
+  WindowStatistics stats_;
+  int nextIndex_ = 0;
+  double lastRatio_ = 0;
+  bool robust_ = false, lastConverged_ = true;
+};
+
+}  // namespace slipguard::graph

@@ -1,0 +1,242 @@
+#include "slipguard/graph/window_run.h"
+
+#include "slipguard/core/error.h"
+#include "slipguard/graph/solve_outputs.h"
+#include "slipguard/graph/window_smoother.h"
+#include "slipguard/io/atomic_file.h"
+#include "slipguard/io/pos_file.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <ostream>
+#include <thread>
+
+#include <malloc.h>
+
+namespace slipguard::graph {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+double percentile(std::vector<double> v, double p) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  const double at = p / 100.0 * static_cast<double>(v.size() - 1);
+  const std::size_t i = static_cast<std::size_t>(std::floor(at));
+  const std::size_t j = std::min(i + 1, v.size() - 1);
+  return v[i] + (at - static_cast<double>(i)) * (v[j] - v[i]);
+}
+
+io::JsonObject latencyJson(const std::vector<double>& seconds) {
+  io::JsonObject j;
+  j.add("median_ms", 1e3 * percentile(seconds, 50))
+      .add("p90_ms", 1e3 * percentile(seconds, 90))
+      .add("p99_ms", 1e3 * percentile(seconds, 99))
+      .add("max_ms", seconds.empty() ? 0.0 : 1e3 * *std::max_element(seconds.begin(), seconds.end()));
+  return j;
+}
+
+std::vector<std::string> posHeader(const io::SolveConfig& config, const std::string& what) {
+  std::vector<std::string> h{"program   : slipguard " SLIPGUARD_VERSION " solve (sliding window, " + what + ")",
+                             "inp file  : " + config.rover, "inp file  : " + config.base};
+  for (const auto& n : config.nav) h.push_back("inp file  : " + n);
+  char buf[96];
+  std::snprintf(buf, sizeof buf, "pos mode  : Kinematic (fixed-lag window %.1f s, white-noise acceleration)",
+                config.windowSeconds);
+  h.push_back(buf);
+  h.push_back("freqs     : " + std::to_string(config.frequencies));
+  h.push_back("navi sys  : " + config.systems);
+  h.push_back("amb res   : LAMBDA wide-lane first per epoch, fix and hold");
+  return h;
+}
+
+void printLive(std::ostream& out, const EpochSolution& e, double latency) {
+  const Eigen::Matrix3d c = enuCovariance(e);
+  const char* status = e.quality == 1 ? "FIX  " : e.quality == 2 ? "FLOAT" : "CODE ";
+  char buf[160];
+  std::snprintf(buf, sizeof buf, "%s  %s  ns %2d  dd %3d/%3d  sd e/n/u %.3f %.3f %.3f m  ratio %5.1f  %6.2f ms\n",
+                e.time.toCalendarString(1).c_str(), status, e.satellites, e.fixedDds, e.carrierDds,
+                std::sqrt(c(0, 0)), std::sqrt(c(1, 1)), std::sqrt(c(2, 2)), e.ratio, 1e3 * latency);
+  out << buf << std::flush;
+}
+
+// ambiguities.csv with the batch's columns: an arc's reference is its fixed class (the arcs held
+// together with it; itself when float), the DD against it as last solved, fixed when held.
+void writeWindowArcs(std::ostream& out, const WindowSmoother& smoother) {
+  out << "arc,sat,signal,base_signal,first_gpst,last_gpst,epochs,start,ref_arc,float_dd_cycles,sigma_cycles,"
+         "fixed_dd_cycles\n";
+  const AmbiguityArcs& arcs = smoother.arcs();
+  char buf[64];
+  for (const auto& arc : arcs) {
+    const auto [first, last] = smoother.arcSpan(arc.id);
+    const int ref = smoother.fixedClassOf(arc.id);
+    const double dd = arc.value - arcs[ref].value;
+    std::snprintf(buf, sizeof buf, "%.4f", dd);
+    out << arc.id << ',' << arc.sat.toString() << ',' << arc.code << ',' << arc.baseCode << ',' << first.toString()
+        << ',' << last.toString() << ',' << arc.epochs << ',' << toString(arc.start) << ',' << ref << ',' << buf
+        << ",,";
+    if (ref != arc.id) out << std::llround(dd);
+    out << '\n';
+  }
+}
+
+}  // namespace
+
+SolveRunReport runWindowSolve(const io::SolveConfig& config, WarningLog& warnings, const WindowRunOptions& run) {
+  if (!config.imu.empty())
+    throw Error("mode 'window' with an IMU log is not built yet (GNSS-only window; run with --no-imu, or mode batch)",
+                config.path);
+  const auto start = Clock::now();
+  // Every epoch's solve allocates and frees the same few megabytes (Ceres' Jacobians and
+  // factorisations); glibc would hand them back to the kernel and fault them in again each time
+  // (a third of the epoch's latency). Keep freed memory in the process instead.
+  mallopt(M_TRIM_THRESHOLD, 256 << 20);
+  mallopt(M_MMAP_THRESHOLD, 64 << 20);
+  mallopt(M_TOP_PAD, 16 << 20);
+  SessionReader reader(config, warnings);
+  const double interval = reader.session().interval > 0 ? reader.session().interval : 1.0;
+  WindowOptions options;
+  options.smoother = smootherOptions(config, interval);
+  options.windowSeconds = config.windowSeconds;
+  options.slipRepair = config.slipRepair;
+  WindowSmoother smoother(reader.session(), options);
+
+  io::ensureDirectory(config.outputDir);
+  const std::filesystem::path dir(config.outputDir);
+  std::ofstream headFile((dir / "solution.pos").string());
+  if (!headFile) throw Error("cannot write", (dir / "solution.pos").string());
+  io::writePosHeader(headFile, io::PosFormat::LatLonHeight, posHeader(config, "head of the window"));
+  io::AtomicFile laggedFile((dir / "solution_lagged.pos").string());
+  io::writePosHeader(laggedFile.stream(), io::PosFormat::LatLonHeight,
+                     posHeader(config, "each state as it leaves the window"));
+
+  std::vector<double> latency, solveLatency;
+  EpochCounts head, lagged;
+  auto count = [](EpochCounts& c, const EpochSolution& e) {
+    (e.quality == 1 ? c.fixed : e.quality == 2 ? c.floating : c.codeOnly) += 1;
+  };
+  std::optional<GpsTime> firstTime;
+  const auto wallStart = Clock::now();
+  SessionEpoch epoch;
+  for (;;) {
+    const auto t0 = Clock::now();
+    if (!reader.next(epoch)) break;
+    if (run.realtime) {  // the epoch is "in" at its own time after the first
+      if (!firstTime) firstTime = epoch.time;
+      const auto due = wallStart + std::chrono::duration_cast<Clock::duration>(
+                                       std::chrono::duration<double>(epoch.time - *firstTime));
+      std::this_thread::sleep_until(due);
+    }
+    const auto t1 = Clock::now();
+    const EpochSolution e = smoother.add(epoch);
+    io::writePosRecord(headFile, posRecordOf(e), io::PosFormat::LatLonHeight);
+    headFile.flush();
+    solveLatency.push_back(since(t1));
+    latency.push_back(run.realtime ? since(t1) : since(t0));
+    count(head, e);
+    if (run.live) printLive(*run.live, e, latency.back());
+    for (const auto& l : smoother.takeLagged()) {
+      io::writePosRecord(laggedFile.stream(), posRecordOf(l), io::PosFormat::LatLonHeight);
+      count(lagged, l);
+    }
+  }
+  const Session& session = reader.finish();
+  for (const auto& l : smoother.finish()) {
+    io::writePosRecord(laggedFile.stream(), posRecordOf(l), io::PosFormat::LatLonHeight);
+    count(lagged, l);
+  }
+  headFile.close();
+
+  SlipStageResult slipTable;
+  std::size_t repaired = 0, rejected = 0, repairedWithinTwo = 0;
+  std::vector<double> repairLatency;  // of the repaired slips (a rejected one is no slip)
+  for (const auto& s : smoother.slips()) {
+    slipTable.decisions.push_back(s.decision);
+    rejected += s.decision.status == "rejected";
+    if (s.decision.status != "repaired") continue;
+    ++repaired;
+    repairedWithinTwo += s.repairLatencyEpochs <= 2;
+    repairLatency.push_back(s.repairLatencyEpochs);
+  }
+  io::AtomicFile slipsFile((dir / "slips.csv").string()), summaryFile((dir / "summary.json").string()),
+      arcsFile((dir / "ambiguities.csv").string());
+  writeSlipsCsv(slipsFile.stream(), slipTable);
+  writeWindowArcs(arcsFile.stream(), smoother);
+
+  const WindowStatistics& st = smoother.statistics();
+  const std::size_t epochs = latency.size();
+  auto rate = [epochs](std::size_t n) { return epochs ? static_cast<double>(n) / epochs : 0.0; };
+  io::JsonObject bands, warningCounts, preScreens;
+  for (const auto& [system, list] : session.bands) bands.add(std::string(1, system), std::string(list.begin(), list.end()));
+  for (const auto& [k, v] : warnings.counts()) warningCounts.add(k, v);
+  for (const auto& [k, v] : session.preScreenFlags) preScreens.add(k, v);
+  io::JsonObject j;
+  j.add("mode", "window")
+      .add("window_s", config.windowSeconds)
+      .add("epochs", epochs)
+      .add("rover_epochs", session.roverEpochs)
+      .add("paired_epochs", session.pairedEpochs)
+      .add("epochs_without_dd", session.epochsWithoutDd)
+      .add("fixed_epochs", head.fixed)
+      .add("float_epochs", head.floating)
+      .add("code_only_epochs", head.codeOnly)
+      .add("fix_rate", rate(head.fixed))
+      .add("lagged", io::JsonObject()
+                         .add("fixed_epochs", lagged.fixed)
+                         .add("float_epochs", lagged.floating)
+                         .add("code_only_epochs", lagged.codeOnly)
+                         .add("fix_rate", rate(lagged.fixed)))
+      .add("latency", latencyJson(latency).add("solve_median_ms", 1e3 * percentile(solveLatency, 50))
+                                              .add("solve_p99_ms", 1e3 * percentile(solveLatency, 99))
+                                              .add("realtime", run.realtime))
+      .add("systems", config.systems)
+      .add("frequencies", config.frequencies)
+      .add("bands", bands)
+      .add("pre_screen_flags", preScreens)
+      .add("window", io::JsonObject()
+                         .add("marginalized_states", st.marginalized)
+                         .add("arcs", st.arcs)
+                         .add("holds", st.holds)
+                         .add("holds_taken_back", st.holdsTakenBack)
+                         .add("fixing_attempts", st.fixingAttempts)
+                         .add("fixing_validated", st.fixingValidated)
+                         .add("solves_not_converged", st.solvesNotConverged)
+                         .add("covariance_failures", st.covarianceFailures)
+                         .add("max_prior_rows", st.maxPriorRows))
+      .add("outliers_down_weighted", st.outliersDownWeighted)
+      .add("slips", io::JsonObject()
+                        .add("enabled", config.slipRepair)
+                        .add("decisions", slipTable.decisions.size())
+                        .add("repaired", repaired)
+                        .add("rejected", rejected)
+                        .add("new_arcs", slipTable.decisions.size() - repaired - rejected)
+                        .add("repaired_within_2_epochs", repairedWithinTwo)
+                        .add("repair_latency_epochs_median", percentile(repairLatency, 50))
+                        .add("repair_latency_epochs_max", repairLatency.empty() ? 0.0 : *std::max_element(repairLatency.begin(), repairLatency.end())))
+      .add("timings", io::JsonObject().add("total_s", since(start)))
+      .add("warnings", warningCounts);
+  summaryFile.stream() << j.str() << "\n";
+  laggedFile.commit();
+  arcsFile.commit();
+  slipsFile.commit();
+  summaryFile.commit();
+
+  SolveRunReport report;
+  report.epochs = epochs;
+  report.fixedEpochs = head.fixed;
+  report.floatEpochs = head.floating;
+  report.codeOnlyEpochs = head.codeOnly;
+  report.arcs = st.arcs;
+  report.fixedAmbiguities = st.holds;
+  report.converged = st.solvesNotConverged == 0;
+  report.totalSeconds = since(start);
+  return report;
+}
+
+}  // namespace slipguard::graph

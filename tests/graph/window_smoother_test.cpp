@@ -1,0 +1,181 @@
+// The sliding window (graph/window_smoother.h, graph/window_run.h) on real and simulated data:
+// against the batch smoother on the same files, against RTKLIB's forward filter (the fair
+// real-time comparison), slips inside the window, bad input while streaming.
+#include "rtklib_reference.h"
+#include "slipguard/core/constants.h"
+#include "slipguard/core/error.h"
+#include "slipguard/core/frames.h"
+#include "slipguard/graph/window_run.h"
+#include "slipguard/graph/window_smoother.h"
+#include "solve_test_support.h"
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <iostream>
+
+namespace slipguard::test {
+namespace {
+
+const Eigen::Vector3d kNagoyaRover = geodeticToEcef({35.13469901 * constants::kDegToRad, 136.97757549 * constants::kDegToRad, 104.8626});
+const Eigen::Vector3d kSimBase(-3817681.1213, 3562839.4311, 3650159.1593);  // sim_drive_a base header
+
+std::string nagoyaYaml(const std::string& dir, const std::string& rover = "") {
+  return "rover: " + (rover.empty() ? dir + "/rover.obs" : rover) + "\nbase: " + dir + "/base.obs\nnav: [" + dir +
+         "/base.nav]\nbase_position_llh: [35.134707705, 136.977577939, 104.853]\nsystems: [G, E, C, J]\n";
+}
+
+std::string simYaml(const std::string& dir) {
+  return "rover: " + dir + "/rover.obs\nbase: " + dir + "/base.obs\nnav: [" + dir + "/brdc.nav]\nsystems: [G, E, C]\n";
+}
+
+void print(const std::string& name, const io::AccuracyScore& s) {
+  std::cout << name << ": " << s.epochs << " epochs, fix " << 100.0 * s.fixRate << " %, h rms " << s.horizontalRms * 1e3
+            << " mm, v rms " << s.verticalRms * 1e3 << " mm, wrong fixes " << 100.0 * s.wrongFixRate << " %\n";
+}
+
+std::string summaryOf(const io::SolveConfig& config) { return readFile(config.outputDir + "/summary.json"); }
+
+// With a window longer than the session nothing is marginalised: the final window is the batch
+// problem (same factors) and its float solution is the batch's float solution.
+TEST(WindowSmoother, WindowLongerThanTheSessionEqualsTheBatchFloatSolution) {
+  SLIPGUARD_REQUIRE_SHARED(dir, "nagoya_static");
+  const std::string scratch = testSubfolder("equal");
+  writeFile(scratch + "/solve.yaml", nagoyaYaml(dir));
+  const io::SolveConfig config = io::readSolveConfig(scratch + "/solve.yaml");
+  WarningLog warnings;
+  warnings.setSink(nullptr);
+  graph::Session session = graph::readSession(config, warnings);
+  session.epochs.resize(40);
+  const graph::SmootherOptions smoother = graph::smootherOptions(config, session.interval);
+
+  graph::SessionProblem batch(session, smoother.problem);
+  batch.setRobust(false);
+  batch.solve();
+  batch.setRobust(true);
+  batch.solve();
+
+  graph::WindowOptions options;
+  options.smoother = smoother;
+  options.windowSeconds = 1e6;
+  options.slipRepair = false;
+  options.fixAmbiguities = false;
+  graph::WindowSmoother window(session, options);
+  for (const auto& e : session.epochs) window.add(e);
+  EXPECT_EQ(window.statistics().marginalized, 0u);
+  const auto states = window.finish();
+  ASSERT_EQ(states.size(), session.epochs.size());
+  double worst = 0;
+  for (std::size_t k = 0; k < states.size(); ++k)
+    worst = std::max(worst, (states[k].position - batch.antennaPosition(static_cast<int>(k))).norm());
+  std::cout << "window (no marginalisation) vs batch float: largest position difference " << worst * 1e6 << " um\n";
+  EXPECT_LT(worst, 2e-5);  // measured 8.2 um (the solvers' stopping tolerances)
+}
+
+// A 10 s window over nagoya_static processed as kinematic: the head solution (each epoch as it
+// comes in) beside the batch smoother and RTKLIB forward on the same files.
+TEST(WindowSmoother, NagoyaHeadSolutionBesideBatchAndRtklibForward) {
+  SLIPGUARD_REQUIRE_SHARED(dir, "nagoya_static");
+  const auto config = solveYaml(nagoyaYaml(dir) + "mode: window\n", "window");
+  const auto head = scoreAgainstPoint(solutionOf(config), kNagoyaRover);
+  const auto lagged = scoreAgainstPoint(io::readPosFile(config.outputDir + "/solution_lagged.pos"), kNagoyaRover);
+  print("nagoya window head", head);
+  print("nagoya window lagged", lagged);
+  EXPECT_EQ(head.epochs, 301u);
+  EXPECT_GE(head.fixRate, 0.99);  // measured 100 %
+  EXPECT_LT(head.horizontalRms, 0.0016);  // measured 1.3 mm (batch 1.25)
+  EXPECT_LT(head.verticalRms, 0.0023);    // measured 1.9 mm (batch 1.83)
+  EXPECT_GE(lagged.fixRate, head.fixRate);
+  EXPECT_EQ(head.wrongFixRate, 0.0);
+  const auto batch = scoreAgainstPoint(solutionOf(solveYaml(nagoyaYaml(dir), "batch")), kNagoyaRover);
+  EXPECT_GE(head.fixRate, batch.fixRate - 0.03);
+  if (haveRnx2rtkp()) {
+    const Eigen::Vector3d base = geodeticToEcef({35.134707705 * constants::kDegToRad, 136.977577939 * constants::kDegToRad, 104.853});
+    const auto forward = scoreAgainstPoint(runRtklib(config.outputDir, "forward", 1 + 8 + 16 + 32, 2, base,
+                                                     dir + "/rover.obs", dir + "/base.obs", dir + "/base.nav"),
+                                           kNagoyaRover);
+    print("nagoya RTKLIB forward", forward);
+    EXPECT_GE(head.fixRate, forward.fixRate);
+  }
+}
+
+// sim_drive_a GNSS-only through the window: 32 slips while tracking (simulated, LLI on none of
+// them), outages of 2 s and an 8 s tunnel; its head solution beside the batch and RTKLIB forward.
+TEST(WindowSmoother, SimDriveSlipsRepairedInsideTheWindow) {
+  SLIPGUARD_REQUIRE_SHARED(dir, "sim_drive_a");
+  const auto config = solveYaml(simYaml(dir) + "mode: window\n", "window");
+  const auto truth = io::readTruthCsv(dir + "/truth.csv");
+  const auto head = scoreAgainstTruth(solutionOf(config), truth);
+  print("sim_drive_a window head (GNSS-only)", head);
+  EXPECT_GE(head.epochs, 350u);
+  EXPECT_GE(head.fixRate, 0.97);  // measured 99.2 %
+  EXPECT_LE(head.wrongFixRate, 0.0);
+  EXPECT_LT(head.horizontalRms, 0.0045);  // measured 3.9 mm (batch 3.8)
+
+  const auto slips = slipScoreOf(config, dir + "/slips_truth.csv");
+  std::cout << "sim_drive_a window slips: " << describe(slips) << "\n";
+  EXPECT_EQ(slips.injected, 32u);
+  EXPECT_EQ(slips.detected, 32u);
+  EXPECT_EQ(slips.repairedExact, 32u);
+  EXPECT_EQ(slips.falseAlarms, 0u);
+  // Every repair within 2 epochs of its slip (the window's repair latency).
+  const std::string summary = summaryOf(config);
+  const auto number = [&](const std::string& key) {
+    const auto at = summary.find("\"" + key + "\"");
+    return at == std::string::npos ? -1.0 : std::stod(summary.substr(summary.find(':', at) + 1));
+  };
+  EXPECT_EQ(number("repaired"), number("repaired_within_2_epochs"));
+  EXPECT_LE(number("repair_latency_epochs_max"), 2.0);
+
+  const auto batch = scoreAgainstTruth(solutionOf(solveYaml(simYaml(dir), "batch")), truth);
+  print("sim_drive_a batch (GNSS-only)", batch);
+  EXPECT_GE(head.fixRate, batch.fixRate - 0.03);
+  if (haveRnx2rtkp()) {
+    const auto forward = scoreAgainstTruth(
+        runRtklib(config.outputDir, "forward", 1 + 8 + 32, 2, kSimBase, dir + "/rover.obs", dir + "/base.obs", dir + "/brdc.nav"),
+        truth);
+    print("sim_drive_a RTKLIB forward", forward);
+    EXPECT_GT(head.fixRate, forward.fixRate + 0.2);
+    EXPECT_LE(head.wrongFixRate, forward.wrongFixRate);
+  }
+}
+
+// A rover file cut in the middle of its last epoch: the reader skips that epoch with a counted
+// warning, the window solves every complete one.
+TEST(WindowSmoother, TruncatedLastEpochIsSkippedAndTheRunGoesOn) {
+  SLIPGUARD_REQUIRE_SHARED(dir, "nagoya_static");
+  const std::string scratch = testSubfolder("truncated");
+  const std::string text = readFile(dir + "/rover.obs");
+  std::size_t cut = 0;
+  for (int epochs = 0; epochs < 31; ++epochs) cut = text.find("\n>", cut + 1);
+  ASSERT_NE(cut, std::string::npos);
+  const std::size_t mid = text.find('\n', text.find('\n', cut + 1) + 1) + 20;  // in its second satellite line
+  writeFile(scratch + "/rover.obs", text.substr(0, mid));
+  writeFile(scratch + "/solve.yaml", nagoyaYaml(dir, scratch + "/rover.obs") + "mode: window\n");
+  const io::SolveConfig config = io::readSolveConfig(scratch + "/solve.yaml");
+  WarningLog warnings;
+  warnings.setSink(nullptr);
+  const graph::SolveRunReport r = graph::runSolve(config, warnings);
+  EXPECT_EQ(r.epochs, 30u);
+  EXPECT_EQ(r.fixedEpochs, 30u);
+  EXPECT_GE(warnings.count("rinex_obs"), 1u);
+  EXPECT_EQ(solutionOf(config).size(), 30u);
+}
+
+TEST(WindowSmoother, RealtimeNeedsWindowModeAndImuIsNotBuiltYet) {
+  SLIPGUARD_REQUIRE_SHARED(dir, "sim_drive_a");
+  const std::string scratch = testSubfolder("imu");
+  writeFile(scratch + "/solve.yaml", simYaml(dir) + "imu: " + dir + "/imu.csv\ncluster: " + dir + "/cluster.yaml\nmode: window\n");
+  const io::SolveConfig config = io::readSolveConfig(scratch + "/solve.yaml");
+  WarningLog warnings;
+  warnings.setSink(nullptr);
+  try {
+    graph::runSolve(config, warnings);
+    FAIL() << "an IMU window solve should say it is not built";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("not built yet"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace slipguard::test
