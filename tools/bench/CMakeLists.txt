@@ -29,3 +29,9 @@ if(TARGET slip_bench AND TARGET slipguard)
   target_compile_definitions(slip_bench PRIVATE SLIPGUARD_BINARY="$<TARGET_FILE:slipguard>")
   add_dependencies(slip_bench slipguard)
 endif()
+
+# window_bench runs slipguard (simulate, solve --mode window) and rnx2rtkp as child processes.
+if(TARGET window_bench AND TARGET slipguard)
+  target_compile_definitions(window_bench PRIVATE SLIPGUARD_BINARY="$<TARGET_FILE:slipguard>")
+  add_dependencies(window_bench slipguard)
+endif()

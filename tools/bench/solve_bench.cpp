@@ -209,60 +209,6 @@ std::vector<Row> benchDataset(const Context& c, const Dataset& d, int repeats, b
 // ---------------------------------------------------------------------------------------------
 // Scaling scenarios
 
-/// data/sim_drive.yaml stretched to `minutes`: the trajectory, the outages, the listed slips and
-/// the random-slip window are repeated every `base` seconds (the drive's length, 300 s); the rest
-/// is kept, except the IMU board (1 IMU at 10 Hz instead of 4 at 100 Hz): the solve is GNSS-only,
-/// and the 100 Hz cluster would make the 60 min simulation take most of the time budget.
-std::string stretchedScenario(const fs::path& source, int minutes) {
-  YAML::Node root = YAML::LoadFile(source.string());
-  const double target = 60.0 * minutes;
-  double base = 0;
-  for (const auto& seg : root["trajectory"]) base += seg["duration_s"].as<double>();
-  if (!(base > 0)) throw std::runtime_error("no trajectory in " + source.string());
-  const int reps = std::max(1, static_cast<int>(target / base));
-  const double rest = target - reps * base;
-
-  YAML::Node trajectory(YAML::NodeType::Sequence);
-  for (int r = 0; r < reps; ++r)
-    for (const auto& seg : root["trajectory"]) trajectory.push_back(YAML::Clone(seg));
-  if (rest > 1e-9) {
-    YAML::Node s;
-    s["type"] = "static";
-    s["duration_s"] = rest;
-    trajectory.push_back(s);
-  }
-  root["trajectory"] = trajectory;
-  root["duration_s"] = target;
-
-  auto repeated = [&](const YAML::Node& list, const char* timeKey) {
-    YAML::Node out(YAML::NodeType::Sequence);
-    for (int r = 0; r < reps; ++r)
-      for (const auto& item : list) {
-        YAML::Node n = YAML::Clone(item);
-        n[timeKey] = item[timeKey].as<double>() + r * base;
-        if (n["label"]) n["label"] = item["label"].as<std::string>() + "_" + std::to_string(r + 1);
-        out.push_back(n);
-      }
-    return out;
-  };
-  if (root["outages"] && root["outages"].IsSequence()) root["outages"] = repeated(root["outages"], "start_s");
-  if (YAML::Node slips = root["slips"]) {
-    if (slips["listed"] && slips["listed"].IsSequence()) slips["listed"] = repeated(slips["listed"], "time_s");
-    if (YAML::Node random = slips["random"]) {
-      if (random["count"]) random["count"] = random["count"].as<int>() * reps;
-      if (random["end_s"]) random["end_s"] = random["end_s"].as<double>() + (reps - 1) * base;
-    }
-  }
-  if (YAML::Node board = root["board"]) {
-    board["rate_hz"] = 10;
-    if (board["layout"]) board["layout"]["count"] = 1;
-  }
-  YAML::Emitter e;
-  e << root;
-  return std::string("# solve_bench: ") + source.string() + " stretched to " + std::to_string(minutes) +
-         " min (segments repeated " + std::to_string(reps) + "x)\n" + e.c_str() + "\n";
-}
-
 std::string fmtTimed(const Timed& t, bool available, const char* f = "%.2f") {
   if (!available) return "-";
   if (t.timedOut) return ">" + fmt(t.seconds, "%.0f");
@@ -313,22 +259,9 @@ int main(int argc, char** argv) {
   std::vector<Row> rows;
   std::vector<Dataset> datasets;
   {
-    Dataset n;
-    n.name = "nagoya_static";
-    const fs::path d = fs::path(data) / n.name;
-    n.rover = d / "rover.obs";
-    n.base = d / "base.obs";
-    n.nav = {d / "base.nav"};
-    n.systems = "GECJ";
-    n.baseLlh = "35.134707705 136.977577939 104.853";
-    datasets.push_back(n);
-    Dataset s;
-    s.name = "sim_drive_a";
+    datasets.push_back(nagoyaDataset(data));
+    Dataset s = simDriveDataset(data);
     const fs::path e = fs::path(data) / s.name;
-    s.rover = e / "rover.obs";
-    s.base = e / "base.obs";
-    s.nav = {e / "brdc.nav"};
-    s.systems = "GEC";  // rnx2rtkp: pos1-navsys = 1 + 8 + 32 = 41 (data/rtklib_rtk.conf's 13 has no BeiDou)
     // GNSS-only, the 4-IMU cluster fused, IMU 0 alone: the same files, beside the same RTKLIB runs.
     if (fs::exists(e / "imu.csv") && fs::exists(e / "cluster.yaml")) {
       s.variants.push_back(Variant{"+4imu", e / "imu.csv", e / "cluster.yaml", {}});

@@ -3,11 +3,15 @@
 // configurations it writes for them, and the fix rate of a .pos file.
 #include "bench_process.h"
 
+#include <yaml-cpp/yaml.h>
+
 #include <filesystem>
 #include <fstream>
 #include <cstdio>
 #include <cstdlib>
+#include <algorithm>
 #include <map>
+#include <stdexcept>
 #include <optional>
 #include <sstream>
 #include <string>
@@ -37,6 +41,85 @@ struct Dataset {
   int frequencies = 2;
   std::vector<Variant> variants{Variant{}};  // each solved beside the same RTKLIB runs
 };
+
+/// ../shared/data/nagoya_static (G+E+C+J, the surveyed base) and sim_drive_a (G+E+C, GNSS-only;
+/// rnx2rtkp: pos1-navsys = 1 + 8 + 32 = 41, data/rtklib_rtk.conf's 13 has no BeiDou).
+inline Dataset nagoyaDataset(const std::string& data) {
+  Dataset n;
+  n.name = "nagoya_static";
+  const fs::path d = fs::path(data) / n.name;
+  n.rover = d / "rover.obs";
+  n.base = d / "base.obs";
+  n.nav = {d / "base.nav"};
+  n.systems = "GECJ";
+  n.baseLlh = "35.134707705 136.977577939 104.853";
+  return n;
+}
+
+inline Dataset simDriveDataset(const std::string& data) {
+  Dataset s;
+  s.name = "sim_drive_a";
+  const fs::path e = fs::path(data) / s.name;
+  s.rover = e / "rover.obs";
+  s.base = e / "base.obs";
+  s.nav = {e / "brdc.nav"};
+  s.systems = "GEC";
+  return s;
+}
+
+/// data/sim_drive.yaml stretched to `minutes`: the trajectory, the outages, the listed slips and
+/// the random-slip window are repeated every `base` seconds (the drive's length, 300 s); the rest
+/// is kept, except the IMU board (1 IMU at 10 Hz instead of 4 at 100 Hz): the solve is GNSS-only,
+/// and the 100 Hz cluster would make the 60 min simulation take most of the time budget.
+inline std::string stretchedScenario(const fs::path& source, int minutes) {
+  YAML::Node root = YAML::LoadFile(source.string());
+  const double target = 60.0 * minutes;
+  double base = 0;
+  for (const auto& seg : root["trajectory"]) base += seg["duration_s"].as<double>();
+  if (!(base > 0)) throw std::runtime_error("no trajectory in " + source.string());
+  const int reps = std::max(1, static_cast<int>(target / base));
+  const double rest = target - reps * base;
+
+  YAML::Node trajectory(YAML::NodeType::Sequence);
+  for (int r = 0; r < reps; ++r)
+    for (const auto& seg : root["trajectory"]) trajectory.push_back(YAML::Clone(seg));
+  if (rest > 1e-9) {
+    YAML::Node s;
+    s["type"] = "static";
+    s["duration_s"] = rest;
+    trajectory.push_back(s);
+  }
+  root["trajectory"] = trajectory;
+  root["duration_s"] = target;
+
+  auto repeated = [&](const YAML::Node& list, const char* timeKey) {
+    YAML::Node out(YAML::NodeType::Sequence);
+    for (int r = 0; r < reps; ++r)
+      for (const auto& item : list) {
+        YAML::Node n = YAML::Clone(item);
+        n[timeKey] = item[timeKey].as<double>() + r * base;
+        if (n["label"]) n["label"] = item["label"].as<std::string>() + "_" + std::to_string(r + 1);
+        out.push_back(n);
+      }
+    return out;
+  };
+  if (root["outages"] && root["outages"].IsSequence()) root["outages"] = repeated(root["outages"], "start_s");
+  if (YAML::Node slips = root["slips"]) {
+    if (slips["listed"] && slips["listed"].IsSequence()) slips["listed"] = repeated(slips["listed"], "time_s");
+    if (YAML::Node random = slips["random"]) {
+      if (random["count"]) random["count"] = random["count"].as<int>() * reps;
+      if (random["end_s"]) random["end_s"] = random["end_s"].as<double>() + (reps - 1) * base;
+    }
+  }
+  if (YAML::Node board = root["board"]) {
+    board["rate_hz"] = 10;
+    if (board["layout"]) board["layout"]["count"] = 1;
+  }
+  YAML::Emitter e;
+  e << root;
+  return std::string("# solve_bench: ") + source.string() + " stretched to " + std::to_string(minutes) +
+         " min (segments repeated " + std::to_string(reps) + "x)\n" + e.c_str() + "\n";
+}
 
 /// Where a bench runs: the slipguard binary (SLIPGUARD_BIN, else the build's), the shared data
 /// (SLIPGUARD_SHARED_DATA, else the configured folder), the work folder (created; `work`, else
