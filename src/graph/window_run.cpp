@@ -1,6 +1,8 @@
 #include "slipguard/graph/window_run.h"
 
 #include "slipguard/core/error.h"
+#include "slipguard/graph/imu_alignment.h"
+#include "slipguard/graph/imu_session.h"
 #include "slipguard/graph/solve_outputs.h"
 #include "slipguard/graph/window_smoother.h"
 #include "slipguard/io/atomic_file.h"
@@ -89,9 +91,6 @@ void writeWindowArcs(std::ostream& out, const WindowSmoother& smoother) {
 }  // namespace
 
 SolveRunReport runWindowSolve(const io::SolveConfig& config, WarningLog& warnings, const WindowRunOptions& run) {
-  if (!config.imu.empty())
-    throw Error("mode 'window' with an IMU log is not built yet (GNSS-only window; run with --no-imu, or mode batch)",
-                config.path);
   const auto start = Clock::now();
   // Every epoch's solve allocates and frees the same few megabytes (Ceres' Jacobians and
   // factorisations); glibc would hand them back to the kernel and fault them in again each time
@@ -100,12 +99,16 @@ SolveRunReport runWindowSolve(const io::SolveConfig& config, WarningLog& warning
   mallopt(M_MMAP_THRESHOLD, 64 << 20);
   mallopt(M_TOP_PAD, 16 << 20);
   SessionReader reader(config, warnings);
+  std::optional<ImuSession> imu;
+  if (!config.imu.empty()) imu = readImuSession(config, warnings);
   const double interval = reader.session().interval > 0 ? reader.session().interval : 1.0;
   WindowOptions options;
   options.smoother = smootherOptions(config, interval);
+  if (imu) options.smoother.problem.imu = &*imu;
   options.windowSeconds = config.windowSeconds;
   options.slipRepair = config.slipRepair;
-  WindowSmoother smoother(reader.session(), options);
+  std::unique_ptr<WindowSmoother> smoother;
+  if (!imu) smoother = std::make_unique<WindowSmoother>(reader.session(), options);
 
   io::ensureDirectory(config.outputDir);
   const std::filesystem::path dir(config.outputDir);
@@ -119,8 +122,68 @@ SolveRunReport runWindowSolve(const io::SolveConfig& config, WarningLog& warning
   std::vector<double> latency, solveLatency;
   EpochCounts head, lagged;
   auto count = [](EpochCounts& c, const EpochSolution& e) {
-    (e.quality == 1 ? c.fixed : e.quality == 2 ? c.floating : c.codeOnly) += 1;
+    (e.quality == 1 ? c.fixed : e.quality == 2 ? c.floating : e.quality == 7 ? c.bridged : c.codeOnly) += 1;
   };
+  auto writeLagged = [&](const std::vector<EpochSolution>& states) {
+    for (const auto& l : states) {
+      io::writePosRecord(laggedFile.stream(), posRecordOf(l), io::PosFormat::LatLonHeight);
+      count(lagged, l);
+    }
+  };
+  std::optional<GpsTime> lastTime;
+  // One epoch through the window: first, in an IMU session, a state at every missing epoch of a
+  // GNSS gap up to max_imu_bridge_s (the IMU alone: Q 7); `readAt` is when its records were read.
+  auto process = [&](const SessionEpoch& epoch, Clock::time_point readAt) {
+    std::vector<SessionEpoch> steps;
+    if (imu && lastTime) {
+      const double gap = epoch.time - *lastTime;
+      const int missing = static_cast<int>(std::lround(gap / interval)) - 1;
+      for (int m = 1; m <= missing && gap <= config.maxImuBridgeSeconds; ++m) {
+        SessionEpoch bridge;
+        bridge.time = *lastTime + m * interval;
+        bridge.imuOnly = true;
+        steps.push_back(bridge);
+      }
+    }
+    steps.push_back(epoch);
+    for (const auto& step : steps) {
+      const auto t1 = Clock::now();
+      const EpochSolution e = smoother->add(step);
+      io::writePosRecord(headFile, posRecordOf(e), io::PosFormat::LatLonHeight);
+      headFile.flush();
+      solveLatency.push_back(since(t1));
+      latency.push_back(step.imuOnly ? since(t1) : since(readAt));
+      count(head, e);
+      if (run.live) printLive(*run.live, e, latency.back());
+      writeLagged(smoother->takeLagged());
+    }
+    lastTime = epoch.time;
+  };
+
+  // An IMU session starts once the IMU is aligned (graph/imu_alignment.h: the heading needs the
+  // vehicle to move): the epochs until then are kept and go through the window at that moment.
+  std::vector<SessionEpoch> waiting;
+  double alignmentWaitS = 0;
+  auto tryAlign = [&]() {
+    Session s = reader.session();
+    s.epochs = waiting;
+    const double span = s.epochs.back().time - s.epochs.front().time;
+    ImuAlignment a;
+    try {
+      a = alignImu(*imu, s, options.smoother.problem.alignment);
+    } catch (const Error&) {
+      return false;  // too few epochs with a velocity yet
+    }
+    if (!a.headingObserved && span < options.smoother.problem.alignment.maxWindowS) return false;
+    options.initialAttitude = a.attitude.front();
+    options.initialBias = a.bias;
+    smoother = std::make_unique<WindowSmoother>(reader.session(), options);
+    alignmentWaitS = span;
+    for (const auto& e : waiting) process(e, Clock::now());  // latency without the wait
+    waiting.clear();
+    return true;
+  };
+
   std::optional<GpsTime> firstTime;
   const auto wallStart = Clock::now();
   SessionEpoch epoch;
@@ -133,30 +196,33 @@ SolveRunReport runWindowSolve(const io::SolveConfig& config, WarningLog& warning
                                        std::chrono::duration<double>(epoch.time - *firstTime));
       std::this_thread::sleep_until(due);
     }
-    const auto t1 = Clock::now();
-    const EpochSolution e = smoother.add(epoch);
-    io::writePosRecord(headFile, posRecordOf(e), io::PosFormat::LatLonHeight);
-    headFile.flush();
-    solveLatency.push_back(since(t1));
-    latency.push_back(run.realtime ? since(t1) : since(t0));
-    count(head, e);
-    if (run.live) printLive(*run.live, e, latency.back());
-    for (const auto& l : smoother.takeLagged()) {
-      io::writePosRecord(laggedFile.stream(), posRecordOf(l), io::PosFormat::LatLonHeight);
-      count(lagged, l);
+    const auto readAt = run.realtime ? Clock::now() : t0;
+    if (imu && (epoch.time - imu->first() < 0.0 || imu->last() - epoch.time < 0.0)) {
+      warnings.warn(kWarnOutsideImuSpan, "GNSS epoch " + epoch.time.toString(1) + " is outside the IMU log's span " +
+                                             imu->first().toString(1) + " to " + imu->last().toString(1) + ": not solved");
+      continue;
     }
+    if (!smoother) {
+      waiting.push_back(epoch);
+      tryAlign();
+      continue;
+    }
+    process(epoch, readAt);
   }
   const Session& session = reader.finish();
-  for (const auto& l : smoother.finish()) {
-    io::writePosRecord(laggedFile.stream(), posRecordOf(l), io::PosFormat::LatLonHeight);
-    count(lagged, l);
+  if (!smoother && !waiting.empty()) {  // the session ended before the heading was seen: align on all of it
+    options.smoother.problem.alignment.maxWindowS = 0;
+    tryAlign();
   }
+  if (!smoother) throw Error("the IMU log overlaps fewer than two GNSS epochs with a velocity", config.imu);
+  writeLagged(smoother->finish());
   headFile.close();
+  const WindowSmoother& window = *smoother;
 
   SlipStageResult slipTable;
   std::size_t repaired = 0, rejected = 0, repairedWithinTwo = 0;
   std::vector<double> repairLatency;  // of the repaired slips (a rejected one is no slip)
-  for (const auto& s : smoother.slips()) {
+  for (const auto& s : window.slips()) {
     slipTable.decisions.push_back(s.decision);
     rejected += s.decision.status == "rejected";
     if (s.decision.status != "repaired") continue;
@@ -167,11 +233,15 @@ SolveRunReport runWindowSolve(const io::SolveConfig& config, WarningLog& warning
   io::AtomicFile slipsFile((dir / "slips.csv").string()), summaryFile((dir / "summary.json").string()),
       arcsFile((dir / "ambiguities.csv").string());
   writeSlipsCsv(slipsFile.stream(), slipTable);
-  writeWindowArcs(arcsFile.stream(), smoother);
+  writeWindowArcs(arcsFile.stream(), window);
 
-  const WindowStatistics& st = smoother.statistics();
+  const WindowStatistics& st = window.statistics();
   const std::size_t epochs = latency.size();
-  auto rate = [epochs](std::size_t n) { return epochs ? static_cast<double>(n) / epochs : 0.0; };
+  // Fix rates over the GNSS epochs (bridged IMU-only states excluded, as in batch mode).
+  auto rate = [](const EpochCounts& c, std::size_t n) {
+    const std::size_t gnss = c.fixed + c.floating + c.codeOnly;
+    return gnss ? static_cast<double>(n) / gnss : 0.0;
+  };
   io::JsonObject bands, warningCounts, preScreens;
   for (const auto& [system, list] : session.bands) bands.add(std::string(1, system), std::string(list.begin(), list.end()));
   for (const auto& [k, v] : warnings.counts()) warningCounts.add(k, v);
@@ -186,15 +256,18 @@ SolveRunReport runWindowSolve(const io::SolveConfig& config, WarningLog& warning
       .add("fixed_epochs", head.fixed)
       .add("float_epochs", head.floating)
       .add("code_only_epochs", head.codeOnly)
-      .add("fix_rate", rate(head.fixed))
+      .add("imu_bridged_epochs", head.bridged)
+      .add("fix_rate", rate(head, head.fixed))
       .add("lagged", io::JsonObject()
                          .add("fixed_epochs", lagged.fixed)
                          .add("float_epochs", lagged.floating)
                          .add("code_only_epochs", lagged.codeOnly)
-                         .add("fix_rate", rate(lagged.fixed)))
+                         .add("imu_bridged_epochs", lagged.bridged)
+                         .add("fix_rate", rate(lagged, lagged.fixed)))
       .add("latency", latencyJson(latency).add("solve_median_ms", 1e3 * percentile(solveLatency, 50))
                                               .add("solve_p99_ms", 1e3 * percentile(solveLatency, 99))
-                                              .add("realtime", run.realtime))
+                                              .add("realtime", run.realtime)
+                                              .add("imu_alignment_wait_s", alignmentWaitS))
       .add("systems", config.systems)
       .add("frequencies", config.frequencies)
       .add("bands", bands)
@@ -229,6 +302,7 @@ SolveRunReport runWindowSolve(const io::SolveConfig& config, WarningLog& warning
 
   SolveRunReport report;
   report.epochs = epochs;
+  report.bridgedEpochs = head.bridged;
   report.fixedEpochs = head.fixed;
   report.floatEpochs = head.floating;
   report.codeOnlyEpochs = head.codeOnly;

@@ -336,7 +336,12 @@ void WindowSmoother::solve() {
   o.logging_type = ceres::SILENT;
   ceres::Solver::Summary summary;
   ceres::Solve(o, problem_.get(), &summary);
-  lastConverged_ = summary.termination_type == ceres::CONVERGENCE;
+  // The iteration budget ends a solve whose last step lowered the cost (1/2 chi^2) by at most
+  // 0.005: a step of at most 0.1 sigma along its direction. Settled for this epoch (the next one
+  // goes on from it), not a failure to converge.
+  const bool settled = summary.termination_type == ceres::NO_CONVERGENCE && !summary.iterations.empty() &&
+                       std::abs(summary.iterations.back().cost_change) <= 0.005;
+  lastConverged_ = summary.termination_type == ceres::CONVERGENCE || settled;
   if (!lastConverged_) ++stats_.solvesNotConverged;
 }
 
@@ -467,33 +472,82 @@ bool WindowSmoother::linearize(Linearization& lin) {
 // are held at that difference); an arc whose earlier one leaves the window undecided stays new.
 void WindowSmoother::decidePendingSlips(const Linearization& lin) {
   const int headIndex = window_.back()->index;
+  auto jumpOf = [&](const PendingSlip& p) { return arcs_[p.arc].value - arcs_[p.previous].value; };
+  // Covariance of two jumps (new - old arcs).
+  auto jumpCovariance = [&](const PendingSlip& p, const PendingSlip& q) {
+    const double *a = &arcs_[p.arc].value, *b = &arcs_[p.previous].value;
+    const double *c = &arcs_[q.arc].value, *d = &arcs_[q.previous].value;
+    return lin.covariance(a, c) - lin.covariance(a, d) - lin.covariance(b, c) + lin.covariance(b, d);
+  };
+  auto record = [&](const PendingSlip& p, double jump, double sigma, std::optional<double> integer, const char* note) {
+    WindowSlip& slip = slips_[p.slip];
+    slip.decision.floatJumpCycles = jump;
+    slip.decision.jumpSigmaCycles = sigma;
+    slip.decision.note = note;
+    if (!integer) return;
+    addHold(p.arc, p.previous, *integer);
+    join(p.arc, p.previous);
+    slip.decision.repairedCycles = static_cast<long long>(*integer);
+    slip.decision.status = *integer == 0.0 ? "rejected" : "repaired";  // 0: no slip, the arc goes on
+    slip.repairLatencyEpochs = headIndex - slip.epochIndex;
+  };
   std::vector<PendingSlip> open;
   for (const auto& p : pending_) {
     if (!arcInProblem_[static_cast<std::size_t>(p.arc)] || !arcInProblem_[static_cast<std::size_t>(p.previous)]) continue;
-    const double* a = &arcs_[p.arc].value;
-    const double* b = &arcs_[p.previous].value;
-    const double jump = *a - *b;
-    const double sigma = std::sqrt(std::max(0.0, lin.variance(a) + lin.variance(b) - 2.0 * lin.covariance(a, b)));
+    const double jump = jumpOf(p);
+    const double sigma = std::sqrt(std::max(0.0, jumpCovariance(p, p)));
     if (sigma > options_.slipRepairMaxSigma) {
       open.push_back(p);
       continue;
     }
     const double integer = std::round(jump);
     const bool repaired = std::abs(jump - integer) <= std::min(0.25, std::max(3.0 * sigma, 0.05));
-    if (repaired) {
-      addHold(p.arc, p.previous, integer);
-      join(p.arc, p.previous);
+    record(p, jump, sigma, repaired ? std::optional<double>(integer) : std::nullopt, "");
+  }
+  // Every arc of a signal broken at once (a whole-sky outage): their jumps share the common shift
+  // of the SD ambiguities, which no double difference sees, so none is determined alone. Their
+  // differences to a pivot are: resolved jointly (LAMBDA, ratio and success rate), the pivot's own
+  // jump rounded (any integer is as right in DD; note common_shift, as the batch's arc_jumps.h).
+  std::map<std::string, std::vector<std::size_t>> byGroup;
+  for (std::size_t i = 0; i < open.size(); ++i) byGroup[arcs_[open[i].arc].group()].push_back(i);
+  std::set<std::size_t> decided;
+  for (const auto& [group, members] : byGroup) {
+    if (members.size() < 2) continue;
+    const PendingSlip& pivot = open[members.front()];
+    const Eigen::Index m = static_cast<Eigen::Index>(members.size()) - 1;
+    Eigen::VectorXd d(m);
+    Eigen::MatrixXd Q(m, m);
+    for (Eigen::Index i = 0; i < m; ++i) {
+      const PendingSlip& pi = open[members[static_cast<std::size_t>(i) + 1]];
+      d(i) = jumpOf(pi) - jumpOf(pivot);
+      for (Eigen::Index j = 0; j < m; ++j) {
+        const PendingSlip& pj = open[members[static_cast<std::size_t>(j) + 1]];
+        Q(i, j) = jumpCovariance(pi, pj) - jumpCovariance(pi, pivot) - jumpCovariance(pivot, pj) +
+                  jumpCovariance(pivot, pivot);
+      }
     }
-    WindowSlip& slip = slips_[p.slip];
-    slip.decision.floatJumpCycles = jump;
-    slip.decision.jumpSigmaCycles = sigma;
-    if (repaired) {
-      slip.decision.repairedCycles = static_cast<long long>(integer);
-      slip.decision.status = integer == 0.0 ? "rejected" : "repaired";  // 0: no slip, the arc goes on
-      slip.repairLatencyEpochs = headIndex - slip.epochIndex;
+    if (Q.diagonal().maxCoeff() > options_.slipJointMaxSigma * options_.slipJointMaxSigma) continue;
+    gnss::AmbiguityResolution r;
+    try {
+      r = gnss::resolveAmbiguities(d, Q, options_.slipValidation);
+    } catch (const Error&) {
+      continue;
+    }
+    if (!r.fixed) continue;
+    const double pivotJump = jumpOf(pivot), pivotInteger = std::round(pivotJump);
+    record(pivot, pivotJump, std::sqrt(std::max(0.0, jumpCovariance(pivot, pivot))), pivotInteger, "common_shift");
+    decided.insert(members.front());
+    for (std::size_t j = 0; j < r.fixedIndices.size(); ++j) {
+      const std::size_t at = members[static_cast<std::size_t>(r.fixedIndices[j]) + 1];
+      const PendingSlip& p = open[at];
+      record(p, jumpOf(p), std::sqrt(std::max(0.0, Q(r.fixedIndices[j], r.fixedIndices[j]))),
+             pivotInteger + r.integers(static_cast<Eigen::Index>(j)), "common_shift");
+      decided.insert(at);
     }
   }
-  pending_ = std::move(open);
+  pending_.clear();
+  for (std::size_t i = 0; i < open.size(); ++i)
+    if (!decided.count(i)) pending_.push_back(open[i]);
 }
 
 // Fix-and-hold over the arcs the head observes: per signal group, the class of arcs already held

@@ -162,19 +162,35 @@ TEST(WindowSmoother, TruncatedLastEpochIsSkippedAndTheRunGoesOn) {
   EXPECT_EQ(solutionOf(config).size(), 30u);
 }
 
-TEST(WindowSmoother, RealtimeNeedsWindowModeAndImuIsNotBuiltYet) {
+// sim_drive_a with the 4-IMU cluster through the window: the IMU aligns first (the heading
+// needs motion: the epochs until then wait and go through at that moment), each state is the
+// IMU's prediction from the one before, GNSS gaps get IMU-only states (Q 7), and the slips after
+// the whole-sky 2 s outage are repaired in differences (the common shift: no DD sees it).
+TEST(WindowSmoother, SimDriveWithTheImuClusterBesideBatch) {
   SLIPGUARD_REQUIRE_SHARED(dir, "sim_drive_a");
-  const std::string scratch = testSubfolder("imu");
-  writeFile(scratch + "/solve.yaml", simYaml(dir) + "imu: " + dir + "/imu.csv\ncluster: " + dir + "/cluster.yaml\nmode: window\n");
-  const io::SolveConfig config = io::readSolveConfig(scratch + "/solve.yaml");
-  WarningLog warnings;
-  warnings.setSink(nullptr);
-  try {
-    graph::runSolve(config, warnings);
-    FAIL() << "an IMU window solve should say it is not built";
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("not built yet"), std::string::npos) << e.what();
-  }
+  const std::string imu = "imu: " + dir + "/imu.csv\ncluster: " + dir + "/cluster.yaml\n";
+  const auto config = solveYaml(simYaml(dir) + imu + "mode: window\n", "window");
+  const auto truth = io::readTruthCsv(dir + "/truth.csv");
+  const auto head = scoreAgainstTruth(solutionOf(config), truth);
+  print("sim_drive_a window head (cluster)", head);
+  EXPECT_GE(head.epochs, 350u);
+  EXPECT_GE(head.fixRate, 0.94);  // measured 96.1 %: the first minute, while the attitude settles
+  EXPECT_EQ(head.wrongFixRate, 0.0);
+  EXPECT_LT(head.horizontalRms, 0.0045);  // measured 3.7 mm
+  EXPECT_EQ(head.bridged, 10u);     // the 2 s outage and the 8 s tunnel
+  const auto slips = slipScoreOf(config, dir + "/slips_truth.csv", dir + "/rover.obs");
+  std::cout << "sim_drive_a window slips (cluster): " << describe(slips) << "\n";
+  EXPECT_EQ(slips.detected, 32u);
+  EXPECT_EQ(slips.repairedExact, 32u);
+  EXPECT_EQ(slips.falseAlarms, 0u);
+  const auto& after2s = slips.byOutage[io::outageClass(2.0)];
+  std::cout << "re-acquisitions after <= 2 s: " << after2s.repairedExact << " of " << after2s.reacquired
+            << " exact; after the 8 s tunnel: " << slips.byOutage[io::outageClass(10.0)].repairedExact << " of "
+            << slips.byOutage[io::outageClass(10.0)].reacquired << "\n";
+  EXPECT_EQ(after2s.repairedExact, 52u);  // measured 52 of 52 (batch 52 of 52)
+  const auto batch = scoreAgainstTruth(solutionOf(solveYaml(simYaml(dir) + imu, "batch")), truth);
+  print("sim_drive_a batch (cluster)", batch);
+  EXPECT_GE(head.fixRate, batch.fixRate - 0.05);
 }
 
 }  // namespace

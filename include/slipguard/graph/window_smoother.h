@@ -9,9 +9,12 @@
 //   2. its DD code, carrier and Doppler factors and the motion factor to the state before;
 //   3. a robust solve within a time and iteration budget (the first epoch plain first);
 //   4. slips the pre-screens missed: a carrier of the new epoch whose residual is beyond the
-//      test threshold while its satellite's other DDs agree starts a new arc, and where the jump
-//      between the old arc and the new one is determined to an integer (its sigma from the window)
-//      the two are tied by that integer (repaired) instead;
+//      test threshold while its satellite's other DDs agree starts a new arc; every new arc whose
+//      earlier arc is still in the window (LLI, pre-screen, gap, this test) waits for its jump
+//      to be determined: within 3 sigma of an integer and sigma below slipRepairMaxSigma, the
+//      two arcs are tied by that integer (repaired; 0: rejected); where every arc of a signal
+//      broke at once (a whole-sky outage) the jumps' differences are resolved jointly and the
+//      common shift rounded; an arc whose earlier one leaves the window undecided stays new;
 //   5. the window's information matrix (Jacobian of every residual at the solution, dense: the
 //      window is small) gives the marginal covariance of the head position and the arcs;
 //      integer resolution of the DDs not yet held (LAMBDA wide-lane first, ratio and success
@@ -51,6 +54,8 @@ struct WindowOptions {
   bool fixAmbiguities = true;         // false: float only (tests compare with the batch float solve)
   double slipThresholdSigma = 6.0;    // |normalised carrier residual| of a slipped carrier
   double slipRepairMaxSigma = 0.1;    // cycles: the jump must be determined this well to be repaired
+  double slipJointMaxSigma = 0.25;    // cycles: jumps tried jointly in differences (whole-sky outages)
+  gnss::AmbiguityResolutionOptions slipValidation{3.0, 0.999, 1};  // ratio, success rate, min fixed
   // IMU sessions (options.smoother.problem.imu set; it must outlive the smoother): the states
   // carry attitude and biases, consecutive states are tied by the preintegrated IMU factor and
   // the bias random walk, each new state is the IMU's prediction from the one before, and the
