@@ -15,6 +15,8 @@ bool EpochPairReader::next(ObservationEpoch& rover, ObservationEpoch& base) {
     while (haveBase_ && baseEpoch_.time < rover.time - tolerance_) haveBase_ = base_.next(baseEpoch_);
     if (!haveBase_) {
       ++unmatched_;
+      unpairedRover_ = rover;
+      haveUnpairedRover_ = true;
       return false;
     }
     if (baseEpoch_.time - rover.time > tolerance_) {
@@ -26,6 +28,13 @@ bool EpochPairReader::next(ObservationEpoch& rover, ObservationEpoch& base) {
     return true;
   }
   return false;
+}
+
+bool EpochPairReader::takeUnpairedRover(ObservationEpoch& rover) {
+  if (!haveUnpairedRover_) return false;
+  rover = std::move(unpairedRover_);
+  haveUnpairedRover_ = false;
+  return true;
 }
 
 }  // namespace slipguard::gnss

@@ -205,11 +205,13 @@ struct SessionReader::State {
   Geodetic baseGeodetic;
   std::optional<Eigen::Vector3d> lastPosition;
   std::optional<GpsTime> previousTime;
+  std::optional<GpsTime> lastBaseTime;
   double shortestStep = 1e9;
   bool anyEphemeris = false, anyCommonSatellite = false;
 };
 
-SessionReader::SessionReader(const io::SolveConfig& config, WarningLog& warnings) : config_(config) {
+SessionReader::SessionReader(const io::SolveConfig& config, WarningLog& warnings, bool continueWithoutBase)
+    : config_(config), continueWithoutBase_(continueWithoutBase), warnings_(warnings) {
   auto state = std::make_unique<State>(config, warnings);
   State& s = *state;
   if (s.store.keplerCount() == 0)
@@ -272,6 +274,8 @@ bool SessionReader::next(SessionEpoch& out) {
   while (s.pairs->next(r, b)) {
     SessionEpoch epoch;
     epoch.time = r.time;
+    epoch.baseAgeSeconds = r.time - b.time;
+    s.lastBaseTime = b.time;
     if (s.previousTime) s.shortestStep = std::min(s.shortestStep, r.time - *s.previousTime);
     s.previousTime = r.time;
     const gnss::SppSolution fix = s.spp->solve(r, s.lastPosition);
@@ -335,7 +339,28 @@ bool SessionReader::next(SessionEpoch& out) {
     out = std::move(epoch);
     return true;
   }
-  return false;
+  if (!continueWithoutBase_ || !s.pairs->baseEnded() || !s.lastBaseTime) return false;
+  // The base ended: the rover's epochs go on alone (SPP; the smoother flags them).
+  if (!s.pairs->takeUnpairedRover(r) && !s.rover.next(r)) return false;
+  if (session_.roverOnlyEpochs == 0)
+    warnings_.warn("base_ended", "the base file ends at " + s.lastBaseTime->toString(1) +
+                                     ": the rover's epochs from " + r.time.toString(1) + " on have no corrections");
+  SessionEpoch epoch;
+  epoch.time = r.time;
+  epoch.roverOnly = true;
+  epoch.baseAgeSeconds = r.time - *s.lastBaseTime;
+  const gnss::SppSolution fix = s.spp->solve(r, s.lastPosition);
+  epoch.sppValid = fix.valid;
+  epoch.sppSatellites = fix.satellitesUsed;
+  epoch.sppPosition = fix.valid ? fix.position : s.lastPosition.value_or(Eigen::Vector3d::Zero());
+  if (fix.valid) s.lastPosition = fix.position;
+  if (fix.velocityValid) {
+    epoch.velocityValid = true;
+    epoch.sppVelocity = fix.velocity;
+  }
+  ++session_.roverOnlyEpochs;
+  out = std::move(epoch);
+  return true;
 }
 
 std::size_t SessionReader::pairsRead() const { return state_->pairs->pairs(); }

@@ -98,7 +98,7 @@ SolveRunReport runWindowSolve(const io::SolveConfig& config, WarningLog& warning
   mallopt(M_TRIM_THRESHOLD, 256 << 20);
   mallopt(M_MMAP_THRESHOLD, 64 << 20);
   mallopt(M_TOP_PAD, 16 << 20);
-  SessionReader reader(config, warnings);
+  SessionReader reader(config, warnings, true);  // a base that stops: the rover goes on
   std::optional<ImuSession> imu;
   if (!config.imu.empty()) imu = readImuSession(config, warnings);
   const double interval = reader.session().interval > 0 ? reader.session().interval : 1.0;
@@ -130,10 +130,31 @@ SolveRunReport runWindowSolve(const io::SolveConfig& config, WarningLog& warning
       count(lagged, l);
     }
   };
-  std::optional<GpsTime> lastTime;
+  std::optional<GpsTime> lastTime, lastGnss, lastBase;  // of the last state, GNSS epoch, base epoch
+  std::size_t single = 0;  // rover epochs after the base ended, beyond the IMU's bridge: SPP (Q 5)
+  auto writeHead = [&](const EpochSolution& e, double age, double seconds) {
+    io::PosRecord record = posRecordOf(e);
+    record.age = age;
+    io::writePosRecord(headFile, record, io::PosFormat::LatLonHeight);
+    headFile.flush();
+    latency.push_back(seconds);
+    if (run.live) printLive(*run.live, e, seconds);
+  };
   // One epoch through the window: first, in an IMU session, a state at every missing epoch of a
   // GNSS gap up to max_imu_bridge_s (the IMU alone: Q 7); `readAt` is when its records were read.
+  // A rover epoch after the base ended: an IMU-only state while the bridge lasts, else its SPP.
   auto process = [&](const SessionEpoch& epoch, Clock::time_point readAt) {
+    if (!epoch.roverOnly) lastBase = epoch.time - epoch.baseAgeSeconds;
+    if (epoch.roverOnly && !(imu && lastGnss && epoch.time - *lastGnss <= config.maxImuBridgeSeconds)) {
+      EpochSolution e;
+      e.time = epoch.time;
+      e.position = epoch.sppPosition;
+      e.quality = 5;
+      e.satellites = epoch.sppSatellites;
+      ++single;
+      writeHead(e, epoch.baseAgeSeconds, since(readAt));
+      return;
+    }
     std::vector<SessionEpoch> steps;
     if (imu && lastTime) {
       const double gap = epoch.time - *lastTime;
@@ -146,18 +167,17 @@ SolveRunReport runWindowSolve(const io::SolveConfig& config, WarningLog& warning
       }
     }
     steps.push_back(epoch);
+    if (epoch.roverOnly) steps.back().imuOnly = true;
     for (const auto& step : steps) {
       const auto t1 = Clock::now();
       const EpochSolution e = smoother->add(step);
-      io::writePosRecord(headFile, posRecordOf(e), io::PosFormat::LatLonHeight);
-      headFile.flush();
       solveLatency.push_back(since(t1));
-      latency.push_back(step.imuOnly ? since(t1) : since(readAt));
+      writeHead(e, lastBase ? step.time - *lastBase : 0.0, step.time == epoch.time ? since(readAt) : since(t1));
       count(head, e);
-      if (run.live) printLive(*run.live, e, latency.back());
       writeLagged(smoother->takeLagged());
     }
     lastTime = epoch.time;
+    if (!epoch.roverOnly) lastGnss = epoch.time;
   };
 
   // An IMU session starts once the IMU is aligned (graph/imu_alignment.h: the heading needs the
@@ -238,8 +258,8 @@ SolveRunReport runWindowSolve(const io::SolveConfig& config, WarningLog& warning
   const WindowStatistics& st = window.statistics();
   const std::size_t epochs = latency.size();
   // Fix rates over the GNSS epochs (bridged IMU-only states excluded, as in batch mode).
-  auto rate = [](const EpochCounts& c, std::size_t n) {
-    const std::size_t gnss = c.fixed + c.floating + c.codeOnly;
+  auto rate = [single](const EpochCounts& c, std::size_t n) {
+    const std::size_t gnss = c.fixed + c.floating + c.codeOnly + single;
     return gnss ? static_cast<double>(n) / gnss : 0.0;
   };
   io::JsonObject bands, warningCounts, preScreens;
@@ -257,6 +277,8 @@ SolveRunReport runWindowSolve(const io::SolveConfig& config, WarningLog& warning
       .add("float_epochs", head.floating)
       .add("code_only_epochs", head.codeOnly)
       .add("imu_bridged_epochs", head.bridged)
+      .add("single_epochs_after_base_ended", single)
+      .add("rover_only_epochs", session.roverOnlyEpochs)
       .add("fix_rate", rate(head, head.fixed))
       .add("lagged", io::JsonObject()
                          .add("fixed_epochs", lagged.fixed)

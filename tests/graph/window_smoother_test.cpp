@@ -108,9 +108,9 @@ TEST(WindowSmoother, SimDriveSlipsRepairedInsideTheWindow) {
   const auto head = scoreAgainstTruth(solutionOf(config), truth);
   print("sim_drive_a window head (GNSS-only)", head);
   EXPECT_GE(head.epochs, 350u);
-  EXPECT_GE(head.fixRate, 0.97);  // measured 99.2 %
+  EXPECT_GE(head.fixRate, 0.99);  // measured 100 %
   EXPECT_LE(head.wrongFixRate, 0.0);
-  EXPECT_LT(head.horizontalRms, 0.0045);  // measured 3.9 mm (batch 3.8)
+  EXPECT_LT(head.horizontalRms, 0.0045);  // measured 3.85 mm (batch 3.83)
 
   const auto slips = slipScoreOf(config, dir + "/slips_truth.csv");
   std::cout << "sim_drive_a window slips: " << describe(slips) << "\n";
@@ -162,6 +162,48 @@ TEST(WindowSmoother, TruncatedLastEpochIsSkippedAndTheRunGoesOn) {
   EXPECT_EQ(solutionOf(config).size(), 30u);
 }
 
+/// `obs` cut after its first `epochs` epochs (RINEX 3: epoch lines start with '>').
+std::string firstEpochs(const std::string& obs, int epochs) {
+  const std::string text = readFile(obs);
+  std::size_t cut = 0;
+  for (int k = 0; k <= epochs; ++k) {
+    cut = text.find("\n>", cut + 1);
+    if (cut == std::string::npos) return text;
+  }
+  return text.substr(0, cut + 1);
+}
+
+// A base that stops mid-session: the rover goes on, each epoch flagged (Q 5, its single-point
+// position) with the age of differential growing, and the run ends normally.
+TEST(WindowSmoother, BaseThatStopsLeavesTheRoverOnItsOwnFlagged) {
+  SLIPGUARD_REQUIRE_SHARED(dir, "nagoya_static");
+  const std::string scratch = testSubfolder("base_stops");
+  writeFile(scratch + "/base.obs", firstEpochs(dir + "/base.obs", 150));
+  std::string yaml = nagoyaYaml(dir) + "mode: window\n";
+  yaml.replace(yaml.find(dir + "/base.obs"), (dir + "/base.obs").size(), scratch + "/base.obs");
+  writeFile(scratch + "/solve.yaml", yaml);
+  const io::SolveConfig config = io::readSolveConfig(scratch + "/solve.yaml");
+  WarningLog warnings;
+  warnings.setSink(nullptr);
+  const graph::SolveRunReport r = graph::runSolve(config, warnings);
+  EXPECT_EQ(warnings.count("base_ended"), 1u);
+  const auto rows = solutionOf(config);
+  ASSERT_EQ(rows.size(), 301u);
+  std::size_t fixed = 0, single = 0;
+  for (std::size_t k = 0; k < rows.size(); ++k) {
+    if (k < 150) fixed += rows[k].quality == 1;
+    if (k >= 150) {
+      single += rows[k].quality == 5;
+      EXPECT_NEAR(rows[k].age, rows[k].time - rows[149].time, 1e-6) << k;
+    }
+  }
+  EXPECT_EQ(fixed, 150u);
+  EXPECT_EQ(single, 151u);
+  EXPECT_EQ(r.fixedEpochs, 150u);
+  // Their single-point positions: metres, not the centimetres of a fix (nothing pretends otherwise).
+  EXPECT_LT((rows[200].ecef - kNagoyaRover).norm(), 10.0);
+}
+
 // sim_drive_a with the 4-IMU cluster through the window: the IMU aligns first (the heading
 // needs motion: the epochs until then wait and go through at that moment), each state is the
 // IMU's prediction from the one before, GNSS gaps get IMU-only states (Q 7), and the slips after
@@ -191,6 +233,42 @@ TEST(WindowSmoother, SimDriveWithTheImuClusterBesideBatch) {
   const auto batch = scoreAgainstTruth(solutionOf(solveYaml(simYaml(dir) + imu, "batch")), truth);
   print("sim_drive_a batch (cluster)", batch);
   EXPECT_GE(head.fixRate, batch.fixRate - 0.05);
+}
+
+// With the IMU, rover epochs after the base stops are IMU-only states (Q 7) for max_imu_bridge_s,
+// then single-point positions (Q 5).
+TEST(WindowSmoother, BaseThatStopsIsBridgedByTheImuThenSingle) {
+  SLIPGUARD_REQUIRE_SHARED(dir, "sim_drive_a");
+  const std::string scratch = testSubfolder("base_stops_imu");
+  writeFile(scratch + "/base.obs", firstEpochs(dir + "/base.obs", 200));
+  writeFile(scratch + "/solve.yaml", "rover: " + dir + "/rover.obs\nbase: " + scratch + "/base.obs\nnav: [" + dir +
+                                         "/brdc.nav]\nsystems: [G, E, C]\nimu: " + dir + "/imu.csv\ncluster: " + dir +
+                                         "/cluster.yaml\nmode: window\nmax_imu_bridge_s: 10\n");
+  const io::SolveConfig config = io::readSolveConfig(scratch + "/solve.yaml");
+  WarningLog warnings;
+  warnings.setSink(nullptr);
+  graph::runSolve(config, warnings);
+  const auto rows = solutionOf(config);
+  const auto truth = io::readTruthCsv(dir + "/truth.csv");
+  std::size_t bridged = 0, single = 0;
+  double worstBridged = 0;
+  GpsTime lastBase;
+  for (const auto& row : rows)
+    if (row.age < 1e-3) lastBase = row.time;
+  for (const auto& row : rows) {
+    if (row.time - lastBase <= 0) continue;
+    Eigen::Vector3d p;
+    if (row.quality == 7 && io::interpolateTruth(truth, row.time, p)) {
+      ++bridged;
+      worstBridged = std::max(worstBridged, (row.ecef - p).norm());
+    }
+    single += row.quality == 5;
+  }
+  std::cout << "after the base stops: " << bridged << " IMU-only epochs (worst " << worstBridged * 100
+            << " cm off truth), then " << single << " single\n";
+  EXPECT_EQ(bridged, 10u);
+  EXPECT_GT(single, 100u);
+  EXPECT_LT(worstBridged, 0.2);  // measured 13 cm after 10 s on the cluster
 }
 
 }  // namespace

@@ -16,6 +16,11 @@ class EpochPairReader {
   bool next(ObservationEpoch& rover, ObservationEpoch& base);
 
   std::size_t pairs() const { return pairs_; }
+  /// The base file ended (next() returned false for that reason, not the rover's end).
+  bool baseEnded() const { return started_ && !haveBase_; }
+  /// The rover epoch next() had read when the base ended (once), for a reader that goes on
+  /// with the rover alone.
+  bool takeUnpairedRover(ObservationEpoch& rover);
   /// Rover epochs passed over for lack of a base epoch at their time.
   std::size_t unmatchedRoverEpochs() const { return unmatched_; }
 
@@ -25,6 +30,8 @@ class EpochPairReader {
   double tolerance_;
   ObservationEpoch baseEpoch_;
   bool haveBase_ = false;
+  ObservationEpoch unpairedRover_;
+  bool haveUnpairedRover_ = false;
   bool started_ = false;
   std::size_t pairs_ = 0, unmatched_ = 0;
 };

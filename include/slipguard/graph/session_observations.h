@@ -81,6 +81,9 @@ struct SessionEpoch {
   std::vector<gnss::DoubleDifferenceSet> sets;  // code, carrier, Doppler of the selected bands
   std::vector<CarrierSingleDifference> carriers;
   bool imuOnly = false;  // inserted in a GNSS gap of an IMU session: a state with no GNSS factor
+  bool roverOnly = false;  // after the base file ended (SessionReader's continueWithoutBase): SPP only
+  double baseAgeSeconds = 0;  // rover time - time of the base epoch used (the age of differential)
+  int sppSatellites = 0;
 };
 
 struct Session {
@@ -89,6 +92,7 @@ struct Session {
   std::vector<SessionEpoch> epochs;  // paired epochs with at least one double difference
   std::map<char, std::vector<char>> bands;  // system -> bands used, in priority order
   std::size_t roverEpochs = 0, baseEpochs = 0, pairedEpochs = 0, epochsWithoutDd = 0, sppFailures = 0;
+  std::size_t roverOnlyEpochs = 0;  // delivered after the base ended (continueWithoutBase)
   std::map<std::string, std::size_t> preScreenFlags;  // carriers flagged, by detector
 };
 
@@ -102,7 +106,10 @@ std::vector<char> bandPriority(char system);
 /// The constructor throws slipguard::Error for the header-level problems readSession names.
 class SessionReader {
  public:
-  SessionReader(const io::SolveConfig& config, WarningLog& warnings);
+  /// `continueWithoutBase`: when the base file ends before the rover's, go on with the rover's
+  /// epochs (roverOnly, their SPP; baseAgeSeconds from the last base epoch) with a warning, as a
+  /// real-time receiver whose corrections stopped; else the session ends with the base.
+  SessionReader(const io::SolveConfig& config, WarningLog& warnings, bool continueWithoutBase = false);
   ~SessionReader();
   SessionReader(const SessionReader&) = delete;
   SessionReader& operator=(const SessionReader&) = delete;
@@ -119,6 +126,8 @@ class SessionReader {
  private:
   struct State;
   io::SolveConfig config_;
+  bool continueWithoutBase_ = false;
+  WarningLog& warnings_;
   Session session_;
   std::unique_ptr<State> state_;
   std::size_t delivered_ = 0;
