@@ -64,7 +64,9 @@ void runSolveCommand(const SolveCliOptions& o) {
   else
     std::printf("solve: wrote %s/{solution.pos,states.csv,residuals.csv,ambiguities.csv,slips.csv,summary.json} in %.2f s\n",
                 config.outputDir.c_str(), r.totalSeconds);
-  if (o.plots) {
+  if (o.plots && window) {
+    std::printf("solve: --plots draws the batch's states.csv and residuals.csv, which window mode does not write: no plot\n");
+  } else if (o.plots) {
     const std::string dir = config.outputDir;
     if (cli::runPlotScript("plot_solution.py", {dir}))
       std::printf("solve: wrote %s/solution.png\n", dir.c_str());

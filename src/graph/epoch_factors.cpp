@@ -1,9 +1,13 @@
 #include "slipguard/graph/epoch_factors.h"
 
 #include "factors/antenna_lever_arm.h"
+#include "factors/attitude_prior_factor.h"
+#include "factors/bias_random_walk_factor.h"
 #include "factors/dd_carrier_factor.h"
 #include "factors/dd_doppler_factor.h"
 #include "factors/dd_pseudorange_factor.h"
+#include "factors/imu_preintegration_factor.h"
+#include "factors/prior_factor.h"
 #include "factors/white_noise_acceleration_factor.h"
 #include "slipguard/core/earth.h"
 #include "slipguard/core/frames.h"
@@ -104,6 +108,72 @@ FactorRecord addMotionFactor(ceres::Problem& problem, NavState& a, NavState& b, 
   record.block = problem.AddResidualBlock(factors::WhiteNoiseAccelerationFactor::Create(dt, qHorizontal, qVertical, R_ecef_enu),
                                           nullptr, a.position, a.velocity, b.position, b.velocity);
   return record;
+}
+
+GnssRobustLosses::GnssRobustLosses(double codeHuberK, double carrierCauchyC, double dopplerHuberK)
+    : codeK_(codeHuberK),
+      carrierC_(carrierCauchyC),
+      dopplerK_(dopplerHuberK),
+      code_(std::make_unique<ceres::LossFunctionWrapper>(nullptr, ceres::TAKE_OWNERSHIP)),
+      carrier_(std::make_unique<ceres::LossFunctionWrapper>(nullptr, ceres::TAKE_OWNERSHIP)),
+      doppler_(std::make_unique<ceres::LossFunctionWrapper>(nullptr, ceres::TAKE_OWNERSHIP)) {}
+
+void GnssRobustLosses::setRobust(bool robust) {
+  robust_ = robust;
+  code_->Reset(robust ? new ceres::HuberLoss(codeK_) : nullptr, ceres::TAKE_OWNERSHIP);
+  carrier_->Reset(robust ? new ceres::CauchyLoss(carrierC_) : nullptr, ceres::TAKE_OWNERSHIP);
+  doppler_->Reset(robust ? new ceres::HuberLoss(dopplerK_) : nullptr, ceres::TAKE_OWNERSHIP);
+}
+
+const ceres::LossFunction* GnssRobustLosses::activeLossOf(FactorKind kind) const {
+  if (!robust_) return nullptr;
+  switch (kind) {
+    case FactorKind::Code: return code_.get();
+    case FactorKind::Carrier: return carrier_.get();
+    case FactorKind::Doppler: return doppler_.get();
+    default: return nullptr;
+  }
+}
+
+std::shared_ptr<ins::ImuPreintegration> preintegrateBetween(const ImuSession& imu, const NavState& a, const NavState& b,
+                                                            const ins::ImuBias& bias) {
+  return std::make_shared<ins::ImuPreintegration>(ins::preintegrate(imu.samples, a.time, b.time, bias, imu.noise));
+}
+
+ceres::CostFunction* imuFactorCost(std::shared_ptr<const ins::ImuPreintegration> pre, const NavState& a, const NavState& b) {
+  const Eigen::Vector3d mid =
+      0.5 * (Eigen::Map<const Eigen::Vector3d>(a.position) + Eigen::Map<const Eigen::Vector3d>(b.position));
+  return factors::ImuPreintegrationFactor::Create(std::move(pre), normalGravityEcef(mid));
+}
+
+std::vector<FactorRecord> addImuFactors(ceres::Problem& problem, const ImuSession& imu,
+                                        std::shared_ptr<const ins::ImuPreintegration> pre, NavState& a, NavState& b, int k) {
+  std::vector<FactorRecord> records(2);
+  records[0].kind = FactorKind::Imu;
+  records[0].epoch = k;
+  records[0].block = problem.AddResidualBlock(imuFactorCost(std::move(pre), a, b), nullptr, a.position, a.attitude,
+                                              a.velocity, a.bias, b.position, b.attitude, b.velocity);
+  records[1].kind = FactorKind::BiasWalk;
+  records[1].epoch = k;
+  records[1].block = problem.AddResidualBlock(
+      new factors::BiasRandomWalkFactor(b.time - a.time, imu.gyroRandomWalk, imu.accelRandomWalk), nullptr, a.bias, b.bias);
+  return records;
+}
+
+std::vector<FactorRecord> addInitialStatePriors(ceres::Problem& problem, NavState& s, int k, const Eigen::Quaterniond& attitude,
+                                                const ins::ImuBias& bias, const Eigen::Vector3d& attitudeSigma,
+                                                double gyroBiasSigma, double accelBiasSigma) {
+  std::vector<FactorRecord> records(2);
+  for (auto& r : records) {
+    r.kind = FactorKind::StatePrior;
+    r.epoch = k;
+  }
+  records[0].block = problem.AddResidualBlock(factors::AttitudePriorFactor::Create(attitude, attitudeSigma), nullptr, s.attitude);
+  Eigen::Matrix<double, 6, 1> sigma;
+  sigma << Eigen::Vector3d::Constant(gyroBiasSigma), Eigen::Vector3d::Constant(accelBiasSigma);
+  records[1].block = problem.AddResidualBlock(
+      new factors::PriorFactor(Eigen::VectorXd(bias), Eigen::MatrixXd(sigma.cwiseInverse().asDiagonal())), nullptr, s.bias);
+  return records;
 }
 
 FactorResidual evaluateFactor(const ceres::Problem& problem, const FactorRecord& factor,

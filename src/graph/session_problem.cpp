@@ -39,10 +39,10 @@ const char* toString(FactorKind kind) {
 
 SessionProblem::SessionProblem(const Session& session, const SessionProblemOptions& options,
                                const SessionProblem* warmStart)
-    : session_(session), options_(options), arcs_(options.maxGapSeconds) {
-  codeLoss_ = std::make_unique<ceres::LossFunctionWrapper>(nullptr, ceres::TAKE_OWNERSHIP);
-  carrierLoss_ = std::make_unique<ceres::LossFunctionWrapper>(nullptr, ceres::TAKE_OWNERSHIP);
-  dopplerLoss_ = std::make_unique<ceres::LossFunctionWrapper>(nullptr, ceres::TAKE_OWNERSHIP);
+    : session_(session),
+      options_(options),
+      arcs_(options.maxGapSeconds),
+      losses_(options.codeHuberK, options.carrierCauchyC, options.dopplerHuberK) {
   ceres::Problem::Options po;
   po.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
   po.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
@@ -118,8 +118,7 @@ void SessionProblem::addEpochFactors(int k) {
     blocks.leverArm = options_.imu->leverArm;
     blocks.bodyRate = bodyRate_[static_cast<std::size_t>(k)];
   }
-  const GnssLosses losses{codeLoss_.get(), carrierLoss_.get(), dopplerLoss_.get()};
-  for (auto& record : addGnssEpochFactors(*problem_, epoch, k, blocks, losses, arcOf,
+  for (auto& record : addGnssEpochFactors(*problem_, epoch, k, blocks, losses_.losses(), arcOf,
                                           [this](int arc) { return ambiguity(arc); }))
     factors_.push_back(record);
 }
@@ -133,49 +132,25 @@ void SessionProblem::addMotionFactor(int k) {
 ceres::CostFunction* SessionProblem::imuFactorFor(int k, const ins::ImuBias& bias) {
   const NavState& a = states_[static_cast<std::size_t>(k - 1)];
   const NavState& b = states_[static_cast<std::size_t>(k)];
-  auto pre = std::make_shared<ins::ImuPreintegration>(
-      ins::preintegrate(options_.imu->samples, a.time, b.time, bias, options_.imu->noise));
-  const Eigen::Vector3d mid =
-      0.5 * (Eigen::Map<const Eigen::Vector3d>(a.position) + Eigen::Map<const Eigen::Vector3d>(b.position));
-  return factors::ImuPreintegrationFactor::Create(std::move(pre), normalGravityEcef(mid));
+  return imuFactorCost(preintegrateBetween(*options_.imu, a, b, bias), a, b);
 }
 
 void SessionProblem::addImuFactors(int k) {
   NavState& a = states_[static_cast<std::size_t>(k - 1)];
   NavState& b = states_[static_cast<std::size_t>(k)];
-  FactorRecord record;
-  record.kind = FactorKind::Imu;
-  record.epoch = k;
-  record.block = problem_->AddResidualBlock(imuFactorFor(k, Eigen::Map<const ins::ImuBias>(a.bias)), nullptr,
-                                            a.position, a.attitude, a.velocity, a.bias, b.position, b.attitude,
-                                            b.velocity);
-  imuFactorOf_[static_cast<std::size_t>(k)] = factors_.size();
-  factors_.push_back(record);
-  preintegrationBias_[static_cast<std::size_t>(k)] = Eigen::Map<const ins::ImuBias>(a.bias);
-
-  record.kind = FactorKind::BiasWalk;
-  record.block = problem_->AddResidualBlock(
-      new factors::BiasRandomWalkFactor(b.time - a.time, options_.imu->gyroRandomWalk, options_.imu->accelRandomWalk),
-      nullptr, a.bias, b.bias);
-  factors_.push_back(record);
+  const ins::ImuBias bias = Eigen::Map<const ins::ImuBias>(a.bias);
+  imuFactorOf_[static_cast<std::size_t>(k)] = factors_.size();  // the IMU factor, then the bias walk
+  for (const auto& r : graph::addImuFactors(*problem_, *options_.imu, preintegrateBetween(*options_.imu, a, b, bias), a, b, k))
+    factors_.push_back(r);
+  preintegrationBias_[static_cast<std::size_t>(k)] = bias;
 }
 
 void SessionProblem::addInitialStatePriors() {
-  NavState& s = states_.front();
-  FactorRecord record;
-  record.kind = FactorKind::StatePrior;
-  record.epoch = 0;
   // Centred on the alignment (not the state, which a warm start has already moved).
-  const Eigen::Quaterniond& q = alignment_.attitude.front();
-  record.block =
-      problem_->AddResidualBlock(factors::AttitudePriorFactor::Create(q, options_.initialAttitudeSigma), nullptr, s.attitude);
-  factors_.push_back(record);
-  Eigen::Matrix<double, 6, 1> sigma;
-  sigma << Eigen::Vector3d::Constant(options_.initialGyroBiasSigma), Eigen::Vector3d::Constant(options_.initialAccelBiasSigma);
-  const Eigen::VectorXd mean = alignment_.bias;
-  record.block = problem_->AddResidualBlock(
-      new factors::PriorFactor(mean, Eigen::MatrixXd(sigma.cwiseInverse().asDiagonal())), nullptr, s.bias);
-  factors_.push_back(record);
+  for (const auto& r : graph::addInitialStatePriors(*problem_, states_.front(), 0, alignment_.attitude.front(), alignment_.bias,
+                                                    options_.initialAttitudeSigma, options_.initialGyroBiasSigma,
+                                                    options_.initialAccelBiasSigma))
+    factors_.push_back(r);
 }
 
 int SessionProblem::repreintegrate() {
@@ -256,12 +231,7 @@ void SessionProblem::warmStartArcs(const SessionProblem& from) {
     if (!s.empty()) arcs_[id].value += median(s);
 }
 
-void SessionProblem::setRobust(bool robust) {
-  robust_ = robust;
-  codeLoss_->Reset(robust ? new ceres::HuberLoss(options_.codeHuberK) : nullptr, ceres::TAKE_OWNERSHIP);
-  carrierLoss_->Reset(robust ? new ceres::CauchyLoss(options_.carrierCauchyC) : nullptr, ceres::TAKE_OWNERSHIP);
-  dopplerLoss_->Reset(robust ? new ceres::HuberLoss(options_.dopplerHuberK) : nullptr, ceres::TAKE_OWNERSHIP);
-}
+void SessionProblem::setRobust(bool robust) { losses_.setRobust(robust); }
 
 void SessionProblem::holdDoubleDifference(int arc, int refArc, double integer) {
   FactorRecord record;
@@ -320,17 +290,9 @@ ceres::Solver::Summary SessionProblem::solve(int maxIterations, const io::Progre
   return summary;
 }
 
-const ceres::LossFunction* SessionProblem::lossOf(FactorKind kind) const {
-  switch (kind) {
-    case FactorKind::Code: return codeLoss_.get();
-    case FactorKind::Carrier: return carrierLoss_.get();
-    case FactorKind::Doppler: return dopplerLoss_.get();
-    default: return nullptr;
-  }
-}
 
 FactorResidual SessionProblem::evaluate(const FactorRecord& factor) const {
-  return evaluateFactor(*problem_, factor, robust_ ? lossOf(factor.kind) : nullptr);
+  return evaluateFactor(*problem_, factor, losses_.activeLossOf(factor.kind));
 }
 
 }  // namespace slipguard::graph

@@ -1,10 +1,7 @@
 #include "slipguard/graph/window_smoother.h"
 
 #include "factors/antenna_lever_arm.h"
-#include "factors/attitude_prior_factor.h"
-#include "factors/bias_random_walk_factor.h"
 #include "factors/dd_ambiguity_hold_factor.h"
-#include "factors/imu_preintegration_factor.h"
 #include "factors/prior_factor.h"
 #include "slipguard/core/earth.h"
 #include "slipguard/graph/ambiguity_fixing.h"
@@ -56,13 +53,13 @@ struct WindowSmoother::Linearization {
 };
 
 WindowSmoother::WindowSmoother(const Session& session, const WindowOptions& options)
-    : options_(options), arcs_(options.smoother.problem.maxGapSeconds) {
+    : options_(options),
+      arcs_(options.smoother.problem.maxGapSeconds),
+      losses_(options.smoother.problem.codeHuberK, options.smoother.problem.carrierCauchyC,
+              options.smoother.problem.dopplerHuberK) {
   session_.basePosition = session.basePosition;
   session_.bands = session.bands;
   session_.interval = session.interval;
-  codeLoss_ = std::make_unique<ceres::LossFunctionWrapper>(nullptr, ceres::TAKE_OWNERSHIP);
-  carrierLoss_ = std::make_unique<ceres::LossFunctionWrapper>(nullptr, ceres::TAKE_OWNERSHIP);
-  dopplerLoss_ = std::make_unique<ceres::LossFunctionWrapper>(nullptr, ceres::TAKE_OWNERSHIP);
   ceres::Problem::Options po;
   po.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
   po.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
@@ -88,10 +85,10 @@ EpochSolution WindowSmoother::add(const SessionEpoch& epoch) {
     return out;
   }
   if (window_.size() == 1) {  // no prediction yet: metres off, plain least squares first
-    setRobust(false);
+    losses_.setRobust(false);
     solve();
   }
-  setRobust(true);
+  losses_.setRobust(true);
   solve();
   if (options_.slipRepair) detectSlips(head);
   Linearization lin;
@@ -156,9 +153,9 @@ void WindowSmoother::addState(const SessionEpoch& epoch) {
   if (hasImu()) addImuState(slot);
   std::vector<int> newArcs;
   addArcs(slot, newArcs);
-  const GnssLosses losses{codeLoss_.get(), carrierLoss_.get(), dopplerLoss_.get()};
-  slot.factors = addGnssEpochFactors(*problem_, slot.epoch, slot.index, gnssBlocks(slot), losses, slot.arcOf,
-                                     [this](int arc) { return &arcs_[arc].value; });
+  for (const auto& f : addGnssEpochFactors(*problem_, slot.epoch, slot.index, gnssBlocks(slot), losses_.losses(),
+                                           slot.arcOf, [this](int arc) { return &arcs_[arc].value; }))
+    slot.factors.push_back(f);
   if (!window_.empty() && !hasImu())
     slot.factors.push_back(addMotionFactor(*problem_, window_.back()->state, s, slot.index,
                                            options_.smoother.problem.motionQHorizontal,
@@ -185,7 +182,7 @@ void WindowSmoother::addImuState(Slot& slot) {
   } else {
     NavState& a = window_.back()->state;
     const ins::ImuBias linearisation = Eigen::Map<const ins::ImuBias>(a.bias);
-    auto pre = std::make_shared<ins::ImuPreintegration>(ins::preintegrate(imu.samples, a.time, s.time, linearisation, imu.noise));
+    const auto pre = preintegrateBetween(imu, a, s, linearisation);
     const Eigen::Vector3d pa = Eigen::Map<const Eigen::Vector3d>(a.position);
     const ins::PredictedState predicted =
         pre->predict(pa, Eigen::Map<const Eigen::Vector3d>(a.velocity),
@@ -196,33 +193,14 @@ void WindowSmoother::addImuState(Slot& slot) {
     bias = linearisation;
     problem_->AddParameterBlock(s.attitude, 4, &quaternionManifold_);
     problem_->AddParameterBlock(s.bias, 6);
-    FactorRecord record;
-    record.kind = FactorKind::Imu;
-    record.epoch = slot.index;
-    record.block = problem_->AddResidualBlock(
-        factors::ImuPreintegrationFactor::Create(std::move(pre), normalGravityEcef(0.5 * (pa + p))), nullptr, a.position,
-        a.attitude, a.velocity, a.bias, s.position, s.attitude, s.velocity);
-    slot.factors.push_back(record);
-    record.kind = FactorKind::BiasWalk;
-    record.block = problem_->AddResidualBlock(
-        new factors::BiasRandomWalkFactor(s.time - a.time, imu.gyroRandomWalk, imu.accelRandomWalk), nullptr, a.bias, s.bias);
-    slot.factors.push_back(record);
+    for (const auto& r : addImuFactors(*problem_, imu, pre, a, s, slot.index)) slot.factors.push_back(r);
     return;
   }
   problem_->AddParameterBlock(s.attitude, 4, &quaternionManifold_);
   problem_->AddParameterBlock(s.bias, 6);
-  FactorRecord record;
-  record.kind = FactorKind::StatePrior;
-  record.epoch = slot.index;
-  record.block = problem_->AddResidualBlock(
-      factors::AttitudePriorFactor::Create(options_.initialAttitude, po.initialAttitudeSigma), nullptr, s.attitude);
-  slot.factors.push_back(record);
-  Eigen::Matrix<double, 6, 1> sigma;
-  sigma << Eigen::Vector3d::Constant(po.initialGyroBiasSigma), Eigen::Vector3d::Constant(po.initialAccelBiasSigma);
-  record.block = problem_->AddResidualBlock(
-      new factors::PriorFactor(Eigen::VectorXd(options_.initialBias), Eigen::MatrixXd(sigma.cwiseInverse().asDiagonal())),
-      nullptr, s.bias);
-  slot.factors.push_back(record);
+  for (const auto& r : addInitialStatePriors(*problem_, s, slot.index, options_.initialAttitude, options_.initialBias,
+                                             po.initialAttitudeSigma, po.initialGyroBiasSigma, po.initialAccelBiasSigma))
+    slot.factors.push_back(r);
 }
 
 GnssStateBlocks WindowSmoother::gnssBlocks(Slot& slot) const {
@@ -416,8 +394,7 @@ void WindowSmoother::detectSlips(Slot& head) {
   affected.geometry = head.epoch.geometry;
   for (const auto& set : head.epoch.sets)
     if (set.observable == gnss::DdObservable::Carrier && signals.count(set.code)) affected.sets.push_back(set);
-  const GnssLosses losses{codeLoss_.get(), carrierLoss_.get(), dopplerLoss_.get()};
-  for (auto& f : addGnssEpochFactors(*problem_, affected, head.index, gnssBlocks(head), losses, head.arcOf,
+  for (auto& f : addGnssEpochFactors(*problem_, affected, head.index, gnssBlocks(head), losses_.losses(), head.arcOf,
                                      [this](int arc) { return &arcs_[arc].value; }))
     kept.push_back(f);
   head.factors = std::move(kept);
@@ -730,23 +707,8 @@ void WindowSmoother::join(int a, int b) {
   if (ra != rb) fixedClass_[static_cast<std::size_t>(std::max(ra, rb))] = std::min(ra, rb);
 }
 
-void WindowSmoother::setRobust(bool robust) {
-  if (robust == robust_) return;
-  robust_ = robust;
-  const SessionProblemOptions& p = options_.smoother.problem;
-  codeLoss_->Reset(robust ? new ceres::HuberLoss(p.codeHuberK) : nullptr, ceres::TAKE_OWNERSHIP);
-  carrierLoss_->Reset(robust ? new ceres::CauchyLoss(p.carrierCauchyC) : nullptr, ceres::TAKE_OWNERSHIP);
-  dopplerLoss_->Reset(robust ? new ceres::HuberLoss(p.dopplerHuberK) : nullptr, ceres::TAKE_OWNERSHIP);
-}
-
 FactorResidual WindowSmoother::evaluate(const FactorRecord& record) const {
-  const ceres::LossFunction* loss = nullptr;
-  if (robust_) {
-    if (record.kind == FactorKind::Code) loss = codeLoss_.get();
-    if (record.kind == FactorKind::Carrier) loss = carrierLoss_.get();
-    if (record.kind == FactorKind::Doppler) loss = dopplerLoss_.get();
-  }
-  return evaluateFactor(*problem_, record, loss);
+  return evaluateFactor(*problem_, record, losses_.activeLossOf(record.kind));
 }
 
 }  // namespace slipguard::graph

@@ -242,21 +242,10 @@ int main(int argc, char** argv) {
   std::printf("  %d runs per measurement\n", c.repeats);
 
   // nagoya_static as solve_bench solves it, its rover file with 40 injected slips.
-  Dataset nagoya;
-  nagoya.name = "nagoya_static";
+  const Dataset nagoya = nagoyaDataset(data);
   const fs::path n = fs::path(data) / nagoya.name;
-  nagoya.rover = n / "rover.obs";
-  nagoya.base = n / "base.obs";
-  nagoya.nav = {n / "base.nav"};
-  nagoya.systems = "GECJ";
-  nagoya.baseLlh = "35.134707705 136.977577939 104.853";
-  Dataset drive;
-  drive.name = "sim_drive_a";
+  Dataset drive = simDriveDataset(data);
   const fs::path s = fs::path(data) / drive.name;
-  drive.rover = s / "rover.obs";
-  drive.base = s / "base.obs";
-  drive.nav = {s / "brdc.nav"};
-  drive.systems = "GEC";
   drive.variants = {Variant{"+4imu", s / "imu.csv", s / "cluster.yaml", {}}};
 
   if (!fs::exists(nagoya.rover) || !fs::exists(nagoya.base)) {

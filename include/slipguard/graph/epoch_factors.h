@@ -4,14 +4,17 @@
 // graph/window_smoother.h): one function each, so the two modes cannot drift apart.
 #include "slipguard/core/time.h"
 #include "slipguard/gnss/types.h"
+#include "slipguard/graph/imu_session.h"
 #include "slipguard/graph/session_observations.h"
 
 #include <ceres/ceres.h>
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 
 #include <functional>
 #include <map>
+#include <memory>
 #include <string>
 #include <utility>
 #include <vector>
@@ -71,6 +74,24 @@ struct GnssLosses {
   ceres::LossFunction* doppler = nullptr;
 };
 
+/// The losses a problem's GNSS factors are added with, switchable between plain least squares
+/// (a first solve from states metres off) and Huber (code, Doppler) / Cauchy (carrier), scaled in
+/// sigmas. They must outlive the problem (declare them before it).
+class GnssRobustLosses {
+ public:
+  GnssRobustLosses(double codeHuberK, double carrierCauchyC, double dopplerHuberK);
+  void setRobust(bool robust);
+  bool robust() const { return robust_; }
+  GnssLosses losses() const { return {code_.get(), carrier_.get(), doppler_.get()}; }
+  /// The loss acting on a factor of `kind` now (nullptr: plain, or a kind without one).
+  const ceres::LossFunction* activeLossOf(FactorKind kind) const;
+
+ private:
+  double codeK_, carrierC_, dopplerK_;
+  std::unique_ptr<ceres::LossFunctionWrapper> code_, carrier_, doppler_;
+  bool robust_ = false;
+};
+
 /// The arc (and its parameter block) of a satellite's carrier of the epoch, by (sat, rover code).
 using ArcOfCarrier = std::map<std::pair<gnss::SatId, std::string>, int>;
 using AmbiguityBlock = std::function<double*(int arc)>;
@@ -80,6 +101,19 @@ using AmbiguityBlock = std::function<double*(int arc)>;
 std::vector<FactorRecord> addGnssEpochFactors(ceres::Problem& problem, const SessionEpoch& epoch, int k,
                                               const GnssStateBlocks& state, const GnssLosses& losses,
                                               const ArcOfCarrier& arcOf, const AmbiguityBlock& ambiguity);
+
+/// The IMU's preintegration from state a's time to b's at the linearisation bias `bias`.
+std::shared_ptr<ins::ImuPreintegration> preintegrateBetween(const ImuSession& imu, const NavState& a, const NavState& b,
+                                                            const ins::ImuBias& bias);
+/// The preintegrated IMU factor's cost function between a and b (gravity at their midpoint).
+ceres::CostFunction* imuFactorCost(std::shared_ptr<const ins::ImuPreintegration> pre, const NavState& a, const NavState& b);
+/// Adds the IMU factor and the bias random walk between states a and b (records: epoch k).
+std::vector<FactorRecord> addImuFactors(ceres::Problem& problem, const ImuSession& imu,
+                                        std::shared_ptr<const ins::ImuPreintegration> pre, NavState& a, NavState& b, int k);
+/// The weak priors of an IMU session's first state: attitude (per body axis, rad) and biases.
+std::vector<FactorRecord> addInitialStatePriors(ceres::Problem& problem, NavState& s, int k, const Eigen::Quaterniond& attitude,
+                                                const ins::ImuBias& bias, const Eigen::Vector3d& attitudeSigma,
+                                                double gyroBiasSigma, double accelBiasSigma);
 
 /// The white-noise-acceleration factor between GNSS-only states a and b (record epoch k = b's).
 FactorRecord addMotionFactor(ceres::Problem& problem, NavState& a, NavState& b, int k, double qHorizontal,

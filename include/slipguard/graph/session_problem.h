@@ -92,7 +92,7 @@ class SessionProblem {
   const AmbiguityArcs& arcs() const { return arcs_; }
   const std::vector<FactorRecord>& factors() const { return factors_; }
   double* ambiguity(int arc) { return &arcs_[arc].value; }
-  bool robust() const { return robust_; }
+  bool robust() const { return losses_.robust(); }
 
  private:
   void initialiseStates(const SessionProblem* warmStart);
@@ -103,7 +103,6 @@ class SessionProblem {
   void addInitialStatePriors();
   ceres::CostFunction* imuFactorFor(int k, const ins::ImuBias& bias);
   void addAmbiguityPriors();
-  const ceres::LossFunction* lossOf(FactorKind kind) const;
 
   const Session& session_;
   SessionProblemOptions options_;
@@ -111,10 +110,9 @@ class SessionProblem {
   AmbiguityArcs arcs_;
   ceres::EigenQuaternionManifold quaternionManifold_;  // for every attitude block; outlives the problem
   // Loss wrappers outlive the problem (declared before it): the problem does not own them.
-  std::unique_ptr<ceres::LossFunctionWrapper> codeLoss_, carrierLoss_, dopplerLoss_;
+  GnssRobustLosses losses_;
   std::unique_ptr<ceres::Problem> problem_;
   std::vector<FactorRecord> factors_;
-  bool robust_ = false;
   ImuAlignment alignment_;
   std::vector<ins::ImuBias> preintegrationBias_;  // linearisation bias of the IMU factor ending at state k
   std::vector<std::size_t> imuFactorOf_;  // index into factors_ of the IMU factor ending at state k

@@ -139,7 +139,6 @@ class WindowSmoother {
   void marginalizeOldest();
   int classOf(int arc) const;
   void join(int a, int b);
-  void setRobust(bool robust);
   FactorResidual evaluate(const FactorRecord& record) const;
 
   WindowOptions options_;
@@ -148,7 +147,7 @@ class WindowSmoother {
   std::vector<bool> arcInProblem_;
   std::vector<std::pair<GpsTime, GpsTime>> arcSpan_;
   std::vector<int> fixedClass_;  // union-find over arcs: arcs whose differences are held at integers
-  std::unique_ptr<ceres::LossFunctionWrapper> codeLoss_, carrierLoss_, dopplerLoss_;
+  GnssRobustLosses losses_;  // before the problem: it does not own them
   ceres::EigenQuaternionManifold quaternionManifold_;  // every attitude block's; outlives the problem
   std::unique_ptr<ceres::Problem> problem_;
   std::deque<std::unique_ptr<Slot>> window_;
@@ -159,7 +158,7 @@ class WindowSmoother {
   WindowStatistics stats_;
   int nextIndex_ = 0;
   double lastRatio_ = 0;
-  bool robust_ = false, lastConverged_ = true;
+  bool lastConverged_ = true;
 };
 
 }  // namespace slipguard::graph
