@@ -301,6 +301,8 @@ SolveRunReport runWindowSolve(const io::SolveConfig& config, WarningLog& warning
                          .add("holds_taken_back", st.holdsTakenBack)
                          .add("fixing_attempts", st.fixingAttempts)
                          .add("fixing_validated", st.fixingValidated)
+                         .add("solves", st.solves)
+                         .add("solver_iterations", st.solverIterations)
                          .add("solves_not_converged", st.solvesNotConverged)
                          .add("covariance_failures", st.covarianceFailures)
                          .add("max_prior_rows", st.maxPriorRows))
@@ -314,7 +316,12 @@ SolveRunReport runWindowSolve(const io::SolveConfig& config, WarningLog& warning
                         .add("repaired_within_2_epochs", repairedWithinTwo)
                         .add("repair_latency_epochs_median", percentile(repairLatency, 50))
                         .add("repair_latency_epochs_max", repairLatency.empty() ? 0.0 : *std::max_element(repairLatency.begin(), repairLatency.end())))
-      .add("timings", io::JsonObject().add("total_s", since(start)))
+      .add("timings", io::JsonObject()
+                          .add("build_s", st.buildSeconds)
+                          .add("solve_s", st.solveSeconds)
+                          .add("linearize_s", st.linearizeSeconds)
+                          .add("marginalize_s", st.marginalizeSeconds)
+                          .add("total_s", since(start)))
       .add("warnings", warningCounts);
   summaryFile.stream() << j.str() << "\n";
   laggedFile.commit();

@@ -12,12 +12,27 @@
 #include <Eigen/SparseCore>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <map>
 #include <numeric>
 #include <set>
 
 namespace slipguard::graph {
+namespace {
+// Adds the seconds from construction to destruction to `total` (the summary's phase times).
+class PhaseTimer {
+ public:
+  explicit PhaseTimer(double& total) : total_(total), start_(std::chrono::steady_clock::now()) {}
+  ~PhaseTimer() { total_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count(); }
+  PhaseTimer(const PhaseTimer&) = delete;
+  PhaseTimer& operator=(const PhaseTimer&) = delete;
+
+ private:
+  double& total_;
+  std::chrono::steady_clock::time_point start_;
+};
+}  // namespace
 
 // A state in the window with its epoch's observations and factors.
 struct WindowSmoother::Slot {
@@ -130,6 +145,7 @@ std::vector<EpochSolution> WindowSmoother::finish() {
 }
 
 void WindowSmoother::addState(const SessionEpoch& epoch) {
+  const PhaseTimer timer(stats_.buildSeconds);
   auto owned = std::make_unique<Slot>();
   Slot& slot = *owned;
   slot.index = nextIndex_++;
@@ -301,11 +317,13 @@ void WindowSmoother::initialiseNewArcs(const Slot& slot, const std::vector<int>&
 }
 
 void WindowSmoother::solve() {
+  const PhaseTimer timer(stats_.solveSeconds);
   ceres::Solver::Options o = SessionProblem::solverOptions(options_.maxIterations);
   // (Sparse normal Cholesky: dense normal equations of the ~6000 x 130 window Jacobian cost
   // twice as much, measured.)
 
   if (options_.maxSolverSeconds > 0) o.max_solver_time_in_seconds = options_.maxSolverSeconds;
+  o.initial_trust_region_radius = options_.initialTrustRegionRadius;
   // Each epoch starts from the last solution and a prediction: a step below 0.1 mm in the
   // parameters (|x| ~ 1e8 with the SD ambiguities in cycles) or a relative cost change below 1e-8
   // is converged for a per-epoch answer; the batch's 1e-14 would spend most iterations there.
@@ -321,6 +339,8 @@ void WindowSmoother::solve() {
                        std::abs(summary.iterations.back().cost_change) <= 0.005;
   lastConverged_ = summary.termination_type == ceres::CONVERGENCE || settled;
   if (!lastConverged_) ++stats_.solvesNotConverged;
+  ++stats_.solves;
+  stats_.solverIterations += summary.iterations.empty() ? 0 : summary.iterations.size() - 1;
 }
 
 // Carriers of the head epoch beyond the threshold: a slip the pre-screens did not flag. Where
@@ -403,6 +423,7 @@ void WindowSmoother::detectSlips(Slot& head) {
 }
 
 bool WindowSmoother::linearize(Linearization& lin) {
+  const PhaseTimer timer(stats_.linearizeSeconds);
   lin = Linearization();
   for (const auto& slot : window_) {
     lin.blocks.push_back(slot->state.position);
@@ -659,6 +680,7 @@ EpochSolution WindowSmoother::solutionOf(const Slot& slot, bool current) const {
 }
 
 void WindowSmoother::marginalizeOldest() {
+  const PhaseTimer timer(stats_.marginalizeSeconds);
   Slot& front = *window_.front();
   lagged_.push_back(solutionOf(front, true));
   for (const auto& f : front.factors)

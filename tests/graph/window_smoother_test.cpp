@@ -216,9 +216,9 @@ TEST(WindowSmoother, SimDriveWithTheImuClusterBesideBatch) {
   const auto head = scoreAgainstTruth(solutionOf(config), truth);
   print("sim_drive_a window head (cluster)", head);
   EXPECT_GE(head.epochs, 350u);
-  EXPECT_GE(head.fixRate, 0.94);  // measured 96.1 %: the first minute, while the attitude settles
+  EXPECT_GE(head.fixRate, 0.98);  // measured 99.2 %: 3 float epochs in the first minute
   EXPECT_EQ(head.wrongFixRate, 0.0);
-  EXPECT_LT(head.horizontalRms, 0.0045);  // measured 3.7 mm
+  EXPECT_LT(head.horizontalRms, 0.0042);  // measured 3.66 mm (batch 3.40)
   EXPECT_EQ(head.bridged, 10u);     // the 2 s outage and the 8 s tunnel
   const auto slips = slipScoreOf(config, dir + "/slips_truth.csv", dir + "/rover.obs");
   std::cout << "sim_drive_a window slips (cluster): " << describe(slips) << "\n";
@@ -232,7 +232,7 @@ TEST(WindowSmoother, SimDriveWithTheImuClusterBesideBatch) {
   EXPECT_EQ(after2s.repairedExact, 52u);  // measured 52 of 52 (batch 52 of 52)
   const auto batch = scoreAgainstTruth(solutionOf(solveYaml(simYaml(dir) + imu, "batch")), truth);
   print("sim_drive_a batch (cluster)", batch);
-  EXPECT_GE(head.fixRate, batch.fixRate - 0.05);
+  EXPECT_GE(head.fixRate, batch.fixRate - 0.02);
 }
 
 // With the IMU, rover epochs after the base stops are IMU-only states (Q 7) for max_imu_bridge_s,

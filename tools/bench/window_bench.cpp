@@ -6,7 +6,8 @@
 //       the wall times, fix rates;
 //   (b) memory: data/sim_drive.yaml stretched to 10 min and to --long-minutes (120) and simulated,
 //       the window's peak resident set of both (flat: it must not grow with the session);
-//   (c) the same drive at 10 Hz GNSS (10 min): latency per epoch.
+//       and sim_drive_a with its 4-IMU cluster at 100 Hz (the latency case);
+//   (c) the same drive at 10 Hz GNSS (10 min) with a 2 s window: latency per epoch.
 // Usage: window_bench [--repeats N (3)] [--long-minutes M (120)] [--timeout S (900)] [--work DIR]
 // Environment: SLIPGUARD_SHARED_DATA, SLIPGUARD_BIN as for solve_bench.
 #include "solve_bench_inputs.h"
@@ -28,10 +29,10 @@ struct Context {
   double timeout = 900;
 };
 
-fs::path windowConfig(const Dataset& d, const fs::path& dir) {
+fs::path windowConfig(const Dataset& d, const Variant& v, const fs::path& dir, double windowS) {
   const fs::path yaml = dir / "window.yaml", out = dir / "out_window";
-  writeSolveConfig(d, d.variants.front(), yaml, out);
-  std::ofstream(yaml, std::ios::app) << "mode: window\n";
+  writeSolveConfig(d, v, yaml, out);
+  std::ofstream(yaml, std::ios::app) << "mode: window\nwindow_s: " << windowS << "\n";
   fs::remove_all(out);
   return yaml;
 }
@@ -52,10 +53,10 @@ void printRow(const std::string& name, const WindowRow& r, bool rtklib) {
   std::printf("  peak %6.1f MB\n", r.sg.maxRssMb);
 }
 
-WindowRow runDataset(const Context& c, const Dataset& d, bool withRtklib) {
-  const fs::path dir = c.env.work / d.name;
+WindowRow runDataset(const Context& c, const Dataset& d, bool withRtklib, const Variant& v = {}, double windowS = 10) {
+  const fs::path dir = c.env.work / (d.name + v.suffix + "_w" + fmt(windowS, "%.0f"));
   fs::create_directories(dir);
-  const fs::path yaml = windowConfig(d, dir), out = dir / "out_window";
+  const fs::path yaml = windowConfig(d, v, dir, windowS), out = dir / "out_window";
   std::vector<std::function<RunResult(int)>> jobs{
       [&](int) { return runChild({c.env.slipguard, "solve", yaml.string()}, (dir / "window.log").string(), c.timeout); }};
   const fs::path conf = dir / "rtklib_forward.conf", pos = dir / "rtklib_forward.pos";
@@ -144,6 +145,15 @@ int main(int argc, char** argv) {
     std::printf("RESULT window_%s_latency_median_ms %.3f\nRESULT window_%s_latency_p99_ms %.3f\n", d.name.c_str(),
                 r.median, d.name.c_str(), r.p99);
     if (r.forward.ok) std::printf("RESULT window_%s_over_rnx2rtkp_forward %.3f\n", d.name.c_str(), r.sg.seconds / r.forward.seconds);
+    // The latency case: G+E+C dual-frequency with the 4 MPU6050 at 100 Hz.
+    const fs::path dir = d.rover.parent_path();
+    if (d.name == "sim_drive_a" && fs::exists(dir / "imu.csv")) {
+      const WindowRow i = runDataset(c, d, true, Variant{"+4imu", dir / "imu.csv", dir / "cluster.yaml", {}});
+      printRow(d.name + "+4imu", i, c.env.haveRtklib);
+      std::printf("RESULT window_sim_drive_a_4imu_latency_median_ms %.3f\nRESULT window_sim_drive_a_4imu_latency_p99_ms %.3f\n",
+                  i.median, i.p99);
+    }
+    std::fflush(stdout);
   }
 
   std::printf("\n(b) memory: 10 min vs %d min of simulated 1 Hz drive (GNSS-only)\n", c.longMinutes);
@@ -154,16 +164,17 @@ int main(int argc, char** argv) {
     const WindowRow a = runDataset(once, *shortRun, true), b = runDataset(once, *longRun, true);
     printRow(shortRun->name, a, c.env.haveRtklib);
     printRow(longRun->name, b, c.env.haveRtklib);
+    std::fflush(stdout);
     std::printf("  peak memory %d min / 10 min: %.3f (flat within 20 %%: %s)\n", c.longMinutes, b.sg.maxRssMb / a.sg.maxRssMb,
                 b.sg.maxRssMb <= 1.2 * a.sg.maxRssMb ? "yes" : "NO");
     std::printf("RESULT window_peak_memory_ratio_%dmin_over_10min %.3f\n", c.longMinutes, b.sg.maxRssMb / a.sg.maxRssMb);
   }
 
-  std::printf("\n(c) 10 Hz GNSS (10 min simulated drive)\n");
+  std::printf("\n(c) 10 Hz GNSS (10 min simulated drive), window_s 2 (20 states, as 20 s at 1 Hz)\n");
   if (const auto fast = simulated(c, 10, 10.0)) {
     Context once = c;
     once.repeats = 1;
-    const WindowRow r = runDataset(once, *fast, true);
+    const WindowRow r = runDataset(once, *fast, true, Variant{}, 2.0);
     printRow(fast->name, r, c.env.haveRtklib);
     std::printf("RESULT window_10hz_latency_median_ms %.3f\nRESULT window_10hz_latency_p99_ms %.3f\n", r.median, r.p99);
   }

@@ -48,6 +48,11 @@ struct WindowOptions {
   SmootherOptions smoother;           // factor tuning, integer resolution, fixed-epoch tests
   double windowSeconds = 10.0;
   int maxIterations = 10;             // per epoch
+  // Each epoch starts within centimetres (the prediction, the last solution): near Gauss-Newton
+  // steps from the first iteration. Ceres' default (1e4) damps the first steps so much that the
+  // budget ran out while an IMU window's attitude settled (sim_drive_a with the cluster: 96.1 %
+  // fixed with it, 99.2 % with this).
+  double initialTrustRegionRadius = 1e8;
   double maxSolverSeconds = 0.0;      // per solve (Ceres' wall-clock limit; 0: none, so results do
                                       // not depend on the machine's speed: the iterations bound it)
   bool slipRepair = true;
@@ -74,9 +79,14 @@ struct WindowSlip {
 
 struct WindowStatistics {
   std::size_t epochs = 0, marginalized = 0, arcs = 0, holds = 0, holdsTakenBack = 0;
+  std::size_t solves = 0, solverIterations = 0;
   std::size_t fixingAttempts = 0, fixingValidated = 0, solvesNotConverged = 0, covarianceFailures = 0;
   std::size_t outliersDownWeighted = 0;
   int maxPriorRows = 0;
+  // Seconds spent, over all epochs: adding states and factors (with the IMU's preintegration),
+  // solving (every solve, the fixing's and slips' included; linearize's time is not in it),
+  // linearising for the covariance, marginalising.
+  double buildSeconds = 0, solveSeconds = 0, linearizeSeconds = 0, marginalizeSeconds = 0;
 };
 
 class WindowSmoother {
