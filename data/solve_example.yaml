@@ -13,7 +13,7 @@ imu_select: [0, 1, 2, 3]                 # IMU ids to fuse (default: all; [0] = 
                                          #   --imu-select 0 overrides)
 # imu_noise: noise.yaml                  # the fused IMU's noise model (`slipguard fuse --noise`);
                                          #   default: measured on the log's longest static stretch
-mode: batch                              # batch (the whole session as one problem); window: not yet
+mode: batch                              # batch (the whole session as one problem) or window (fixed-lag, epoch by epoch: graph/window_run.h)
 window_s: 10                             # sliding-window length (window mode)
 systems: [G, E, C, J]                    # GPS, Galileo, BeiDou, QZSS (GLONASS is not differenced)
 frequencies: 2                           # bands per system, the first N both receivers track of:
