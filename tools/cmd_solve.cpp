@@ -56,7 +56,12 @@ void runSolveCommand(const SolveCliOptions& o) {
     std::printf("solve: %zu ambiguity arcs, %zu of %zu DD ambiguities fixed (ratio %.1f)%s%s\n", r.arcs,
                 r.fixedAmbiguities, r.ddAmbiguities, r.ratio, r.fixingReason.empty() ? "" : ": ",
                 r.fixingReason.c_str());
-  if (!r.converged) std::printf("solve: WARNING: the solver did not converge (see summary.json)\n");
+  if (window && r.unsettledSolves > 0)
+    std::printf("solve: window: %zu per-epoch solves ended on the iteration budget still moving (those epochs are not "
+                "called fixed; summary.json window.solves_not_converged)\n",
+                r.unsettledSolves);
+  else if (!r.converged)
+    std::printf("solve: WARNING: the solver did not converge (see summary.json)\n");
   if (warnings.total() > 0) std::printf("solve: %s\n", warnings.summary().c_str());
   if (window)
     std::printf("solve: wrote %s/{solution.pos,solution_lagged.pos,slips.csv,summary.json} in %.2f s\n",

@@ -58,6 +58,9 @@ run "slipguard solve, IMU 0 alone" "$OUT/solve_imu0/solution.pos" \
 echo "== solve: GNSS-only (--no-imu) -> demo_out/solve_gnss"
 run "slipguard solve, GNSS-only" "$OUT/solve_gnss/solution.pos" \
   "$BIN" solve "$ROOT/data/solve_example.yaml" --no-imu --out "$OUT/solve_gnss"
+echo "== solve --mode window: the same cluster run epoch by epoch (near-real-time) -> demo_out/solve_window"
+run "slipguard solve --mode window, 4-IMU cluster" "$OUT/solve_window/solution.pos" \
+  "$BIN" solve "$ROOT/data/solve_example.yaml" --mode window --out "$OUT/solve_window"
 if command -v rnx2rtkp >/dev/null; then
   echo "== RTKLIB rnx2rtkp, forward and combined (forward + backward) -> demo_out/sim_rtklib*.pos"
   sed 's/^pos1-soltype .*/pos1-soltype       =combined/' "$ROOT/data/rtklib_rtk.conf" > "$OUT/rtklib_combined.conf"

@@ -338,6 +338,7 @@ SolveRunReport runWindowSolve(const io::SolveConfig& config, WarningLog& warning
   report.arcs = st.arcs;
   report.fixedAmbiguities = st.holds;
   report.converged = st.solvesNotConverged == 0;
+  report.unsettledSolves = st.solvesNotConverged;
   report.totalSeconds = since(start);
   return report;
 }

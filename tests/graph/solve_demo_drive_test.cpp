@@ -53,6 +53,9 @@ TEST(SolveDemoDrive, SmootherWithAndWithoutImuFixesWhereRtklibDoesNot) {
   io::SolveConfig gnssOnly = config;
   gnssOnly.imu.clear(), gnssOnly.cluster.clear();  // --no-imu
   const DemoRun gnss = solveDemo(gnssOnly, dir + "/solve_gnss", truth, "GNSS-only");
+  io::SolveConfig windowMode = config;
+  windowMode.mode = "window";  // --mode window: the near-real-time head solution
+  const DemoRun window = solveDemo(windowMode, dir + "/solve_window", truth, "window, 4-IMU cluster");
 
   // Measured (the README's demo table): 289 epochs each (none in the 8 s tunnel and the two
   // overpasses), every one fixed, no wrong fix; horizontal / vertical RMS cluster 2.5 / 2.5 mm,
@@ -84,6 +87,22 @@ TEST(SolveDemoDrive, SmootherWithAndWithoutImuFixesWhereRtklibDoesNot) {
     EXPECT_EQ(r->slips.falseAlarms, 0u);
   }
   EXPECT_EQ(cluster.slips.repairedExact, cluster.slips.injected);
+  // The window's head solution (each epoch as it came in): measured 288 of 289 fixed, none wrong,
+  // 2.5 / 3.3 mm, the 12 gap epochs on the IMU, every slip while tracking repaired exactly, and 66
+  // of the 98 re-acquisitions (the batch 80: it holds both sides of the tunnel).
+  EXPECT_EQ(window.score.epochs, 289u);
+  EXPECT_GE(window.score.fixRate, 0.99);
+  EXPECT_EQ(window.score.wrongFixRate, 0.0);
+  EXPECT_LT(window.score.horizontalRms, 0.0030);
+  EXPECT_LT(window.score.verticalRms, 0.0040);
+  EXPECT_EQ(window.score.bridged, 12u);
+  EXPECT_LT(window.score.bridgedHorizontalRms, 0.10);  // measured 70 mm: forward only (the batch 4.6 mm)
+  EXPECT_EQ(window.slips.detected, window.slips.injected);
+  EXPECT_EQ(window.slips.repairedExact, window.slips.injected);
+  EXPECT_EQ(window.slips.falseAlarms, 0u);
+  std::size_t reacquiredExact = 0;
+  for (const auto& o : window.slips.byOutage) reacquiredExact += o.repairedExact;
+  EXPECT_GE(reacquiredExact, 64u);
 
   // RTKLIB with the demo's own data/rtklib_rtk.conf (G+E+C) and its combined copy, as tools/demo.sh
   // runs it. Measured: forward 62.3 % fixed, 2.2 % of those wrong; combined 84.4 %, 1.6 %.

@@ -11,6 +11,7 @@ struct SolveRunReport {
   std::size_t arcs = 0, ddAmbiguities = 0, fixedAmbiguities = 0;
   double ratio = 0, totalSeconds = 0;
   bool converged = true;
+  std::size_t unsettledSolves = 0;  // window mode: per-epoch solves that ended on the budget still moving
   std::string fixingReason;
 };
 
