@@ -114,6 +114,16 @@ SolveRunReport runWindowSolve(const io::SolveConfig& config, WarningLog& warning
   const std::filesystem::path dir(config.outputDir);
   std::ofstream headFile((dir / "solution.pos").string());
   if (!headFile) throw Error("cannot write", (dir / "solution.pos").string());
+  // solution.pos grows an epoch at a time (the live output): a run that fails after it was
+  // opened removes it, so no half-written solution is left (the other files are atomic).
+  struct RemoveUnlessKept {
+    std::filesystem::path path;
+    bool keep = false;
+    ~RemoveUnlessKept() {
+      std::error_code ignored;
+      if (!keep) std::filesystem::remove(path, ignored);
+    }
+  } headGuard{dir / "solution.pos"};
   io::writePosHeader(headFile, io::PosFormat::LatLonHeight, posHeader(config, "head of the window"));
   io::AtomicFile laggedFile((dir / "solution_lagged.pos").string());
   io::writePosHeader(laggedFile.stream(), io::PosFormat::LatLonHeight,
@@ -324,6 +334,7 @@ SolveRunReport runWindowSolve(const io::SolveConfig& config, WarningLog& warning
                           .add("total_s", since(start)))
       .add("warnings", warningCounts);
   summaryFile.stream() << j.str() << "\n";
+  headGuard.keep = true;
   laggedFile.commit();
   arcsFile.commit();
   slipsFile.commit();

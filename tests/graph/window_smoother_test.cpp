@@ -271,5 +271,28 @@ TEST(WindowSmoother, BaseThatStopsIsBridgedByTheImuThenSingle) {
   EXPECT_LT(worstBridged, 0.2);  // measured 13 cm after 10 s on the cluster
 }
 
+// An IMU log of another stretch of time: sim_drive_a's starts at 08:25:00, the last of nagoya's
+// 301 epochs (08:20:00-08:25:00): 300 epochs outside its span (warned and skipped) and one inside,
+// too few to align. Known only at the end of the stream: an error naming the IMU file, and the
+// solution.pos that was opened meanwhile is removed (nothing half-written).
+TEST(WindowSmoother, ImuLogOfAnotherTimeIsAnErrorAndLeavesNoSolution) {
+  SLIPGUARD_REQUIRE_SHARED(nagoya, "nagoya_static");
+  SLIPGUARD_REQUIRE_SHARED(sim, "sim_drive_a");
+  const std::string scratch = testSubfolder("imu_elsewhere");
+  writeFile(scratch + "/solve.yaml", nagoyaYaml(nagoya) + "imu: " + sim + "/imu.csv\ncluster: " + sim +
+                                         "/cluster.yaml\nmode: window\noutput_dir: " + scratch + "/out\n");
+  const io::SolveConfig config = io::readSolveConfig(scratch + "/solve.yaml");
+  WarningLog warnings;
+  warnings.setSink(nullptr);
+  try {
+    graph::runSolve(config, warnings);
+    FAIL() << "an IMU log of another session should be an error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("imu.csv"), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(std::filesystem::exists(scratch + "/out/solution.pos"));
+  EXPECT_EQ(warnings.count(graph::kWarnOutsideImuSpan), 300u);
+}
+
 }  // namespace
 }  // namespace slipguard::test
