@@ -119,6 +119,7 @@ GnssRobustLosses::GnssRobustLosses(double codeHuberK, double carrierCauchyC, dou
       doppler_(std::make_unique<ceres::LossFunctionWrapper>(nullptr, ceres::TAKE_OWNERSHIP)) {}
 
 void GnssRobustLosses::setRobust(bool robust) {
+  if (robust == robust_) return;  // (called every epoch by the window: no new losses then)
   robust_ = robust;
   code_->Reset(robust ? new ceres::HuberLoss(codeK_) : nullptr, ceres::TAKE_OWNERSHIP);
   carrier_->Reset(robust ? new ceres::CauchyLoss(carrierC_) : nullptr, ceres::TAKE_OWNERSHIP);
@@ -174,6 +175,22 @@ std::vector<FactorRecord> addInitialStatePriors(ceres::Problem& problem, NavStat
   records[1].block = problem.AddResidualBlock(
       new factors::PriorFactor(Eigen::VectorXd(bias), Eigen::MatrixXd(sigma.cwiseInverse().asDiagonal())), nullptr, s.bias);
   return records;
+}
+
+FactorRecord addAmbiguityPrior(ceres::Problem& problem, AmbiguityArc& arc, double sigmaCycles) {
+  FactorRecord record;
+  record.kind = FactorKind::AmbiguityPrior;
+  record.epoch = arc.firstEpoch;
+  record.sat = arc.sat;
+  record.signal = arc.code;
+  record.arc = arc.id;
+  record.sigma = sigmaCycles;
+  Eigen::VectorXd mean(1);
+  mean << arc.value;
+  Eigen::MatrixXd sqrtInformation(1, 1);
+  sqrtInformation << 1.0 / sigmaCycles;
+  record.block = problem.AddResidualBlock(new factors::PriorFactor(mean, sqrtInformation), nullptr, &arc.value);
+  return record;
 }
 
 FactorResidual evaluateFactor(const ceres::Problem& problem, const FactorRecord& factor,

@@ -1,22 +1,10 @@
 #include "slipguard/graph/session_problem.h"
 
 #include "factors/antenna_lever_arm.h"
-#include "factors/attitude_prior_factor.h"
-#include "factors/bias_random_walk_factor.h"
 #include "factors/dd_ambiguity_hold_factor.h"
-#include "factors/dd_carrier_factor.h"
-#include "factors/dd_doppler_factor.h"
-#include "factors/dd_pseudorange_factor.h"
-#include "factors/imu_preintegration_factor.h"
-#include "factors/prior_factor.h"
-#include "factors/white_noise_acceleration_factor.h"
-#include "slipguard/core/earth.h"
 #include "slipguard/core/error.h"
-#include "slipguard/core/frames.h"
 #include "slipguard/core/statistics.h"
 
-#include <algorithm>
-#include <cmath>
 #include <map>
 #include <tuple>
 
@@ -191,19 +179,7 @@ Eigen::Vector3d SessionProblem::antennaVelocity(int k) const {
 void SessionProblem::addAmbiguityPriors() {
   for (auto& arc : arcs_) {
     arc.value = arc.initialValue();
-    FactorRecord record;
-    record.kind = FactorKind::AmbiguityPrior;
-    record.epoch = arc.firstEpoch;
-    record.sat = arc.sat;
-    record.signal = arc.code;
-    record.arc = arc.id;
-    record.sigma = options_.ambiguityPriorSigma;
-    Eigen::VectorXd mean(1);
-    mean << arc.value;
-    Eigen::MatrixXd sqrtInformation(1, 1);
-    sqrtInformation << 1.0 / options_.ambiguityPriorSigma;
-    record.block = problem_->AddResidualBlock(new factors::PriorFactor(mean, sqrtInformation), nullptr, &arc.value);
-    factors_.push_back(record);
+    factors_.push_back(addAmbiguityPrior(*problem_, arc, options_.ambiguityPriorSigma));
   }
 }
 

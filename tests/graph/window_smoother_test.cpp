@@ -69,7 +69,7 @@ TEST(WindowSmoother, WindowLongerThanTheSessionEqualsTheBatchFloatSolution) {
   for (std::size_t k = 0; k < states.size(); ++k)
     worst = std::max(worst, (states[k].position - batch.antennaPosition(static_cast<int>(k))).norm());
   std::cout << "window (no marginalisation) vs batch float: largest position difference " << worst * 1e6 << " um\n";
-  EXPECT_LT(worst, 2e-5);  // measured 8.2 um (the solvers' stopping tolerances)
+  EXPECT_LT(worst, 2e-5);  // measured 7.7 um (the solvers' stopping tolerances)
 }
 
 // A 10 s window over nagoya_static processed as kinematic: the head solution (each epoch as it

@@ -4,6 +4,7 @@
 // graph/window_smoother.h): one function each, so the two modes cannot drift apart.
 #include "slipguard/core/time.h"
 #include "slipguard/gnss/types.h"
+#include "slipguard/graph/ambiguity_arc.h"
 #include "slipguard/graph/imu_session.h"
 #include "slipguard/graph/session_observations.h"
 
@@ -114,6 +115,10 @@ std::vector<FactorRecord> addImuFactors(ceres::Problem& problem, const ImuSessio
 std::vector<FactorRecord> addInitialStatePriors(ceres::Problem& problem, NavState& s, int k, const Eigen::Quaterniond& attitude,
                                                 const ins::ImuBias& bias, const Eigen::Vector3d& attitudeSigma,
                                                 double gyroBiasSigma, double accelBiasSigma);
+
+/// The weak prior on an arc's SD ambiguity, centred at its current value: it pins each system's
+/// and signal's common shift, which no double difference sees (graph/session_problem.h).
+FactorRecord addAmbiguityPrior(ceres::Problem& problem, AmbiguityArc& arc, double sigmaCycles);
 
 /// The white-noise-acceleration factor between GNSS-only states a and b (record epoch k = b's).
 FactorRecord addMotionFactor(ceres::Problem& problem, NavState& a, NavState& b, int k, double qHorizontal,

@@ -38,6 +38,8 @@
 #include <Eigen/Geometry>
 
 #include <deque>
+#include <map>
+#include <set>
 #include <memory>
 #include <optional>
 #include <vector>
@@ -139,7 +141,7 @@ class WindowSmoother {
   void initialiseNewArcs(const Slot& slot, const std::vector<int>& newArcs);
   void solve();
   void detectSlips(Slot& slot);
-  bool linearize(Linearization& out);
+  bool linearize(Linearization& out, bool allPositions = false);
   void decidePendingSlips(const Linearization& lin);
   /// True when it solved the problem again (it added holds, kept or took back).
   bool resolveAmbiguities(const Linearization& lin);
@@ -152,9 +154,9 @@ class WindowSmoother {
   FactorResidual evaluate(const FactorRecord& record) const;
 
   WindowOptions options_;
-  Session session_;  // header only (base, bands, interval)
+  std::map<char, std::vector<char>> bands_;  // per system, the bands solved (wide-lane pairs)
   AmbiguityArcs arcs_;
-  std::vector<bool> arcInProblem_;
+  std::set<int> activeArcs_;  // arcs with a parameter block in the window (ascending: a fixed order)
   std::vector<std::pair<GpsTime, GpsTime>> arcSpan_;
   std::vector<int> fixedClass_;  // union-find over arcs: arcs whose differences are held at integers
   GnssRobustLosses losses_;  // before the problem: it does not own them
