@@ -8,7 +8,9 @@
 // w_ib_b is the measured (bias-corrected) body rate at the epoch, a constant here: its error
 // (the gyro bias, ~1e-4 rad/s after calibration) moves v_ant by 1e-5 m/s for a 0.1 m arm.
 // Each adapter wraps the GNSS-only factor of the same observable and adds the attitude block
-// q[4] (Eigen order x, y, z, w) after the blocks of the IMU state it needs.
+// q[4] (Eigen order x, y, z, w) after the blocks of the IMU state it needs. Create() gives the
+// analytic cost function (the chain rule through the GNSS factor's gradient at the antenna and
+// rotatedVectorJacobian); the templates are the automatic-differentiation reference of the tests.
 #include "factors/dd_carrier_factor.h"
 #include "factors/dd_doppler_factor.h"
 #include "factors/dd_pseudorange_factor.h"
@@ -17,6 +19,12 @@
 #include <Eigen/Geometry>
 
 namespace slipguard::factors {
+
+/// d (C(q) l) / d q for the ambient quaternion q = (x, y, z, w), Eigen's rotation formula
+/// C l = l + 2 w (u x l) + u x (2 u x l), u = (x, y, z), differentiated as written (so it equals
+/// automatic differentiation through Eigen, off the unit sphere too):
+///   d/dw = 2 (u x l),   d/du = -2 w [l]x - 2 [u x l]x - 2 [u]x [l]x.
+Eigen::Matrix<double, 3, 4> rotatedVectorJacobian(const double* q, const Eigen::Vector3d& l);
 
 template <typename T>
 void antennaPosition(const T* p, const T* q, const Eigen::Vector3d& lever, T* out) {
@@ -45,9 +53,9 @@ class LeverArmPseudorangeFactor {
     antennaPosition(p, q, lever_, antenna);
     return inner_(antenna, residual);
   }
-  static ceres::CostFunction* Create(const DoubleDifferencedPseudorangeFactor& inner, const Eigen::Vector3d& lever) {
-    return new ceres::AutoDiffCostFunction<LeverArmPseudorangeFactor, 1, 3, 4>(new LeverArmPseudorangeFactor(inner, lever));
-  }
+  /// The residual with its gradients (the analytic cost function's Jacobians).
+  double evaluate(const double* p, const double* q, Eigen::Vector3d& dp, Eigen::Vector4d& dq) const;
+  static ceres::CostFunction* Create(const DoubleDifferencedPseudorangeFactor& inner, const Eigen::Vector3d& lever);
 
  private:
   DoubleDifferencedPseudorangeFactor inner_;
@@ -65,9 +73,11 @@ class LeverArmCarrierFactor {
     antennaPosition(p, q, lever_, antenna);
     return inner_(antenna, N_sat, N_ref, residual);
   }
-  static ceres::CostFunction* Create(const DoubleDifferencedCarrierFactor& inner, const Eigen::Vector3d& lever) {
-    return new ceres::AutoDiffCostFunction<LeverArmCarrierFactor, 1, 3, 4, 1, 1>(new LeverArmCarrierFactor(inner, lever));
-  }
+  /// The residual with its gradients; d r / d N_sat = -d r / d N_ref = ambiguityGradient().
+  double evaluate(const double* p, const double* q, double N_sat, double N_ref, Eigen::Vector3d& dp,
+                  Eigen::Vector4d& dq) const;
+  double ambiguityGradient() const { return inner_.ambiguityGradient(); }
+  static ceres::CostFunction* Create(const DoubleDifferencedCarrierFactor& inner, const Eigen::Vector3d& lever);
 
  private:
   DoubleDifferencedCarrierFactor inner_;
@@ -87,11 +97,11 @@ class LeverArmDopplerFactor {
     antennaVelocity(v, q, lever_, bodyRate_, antennaRate);
     return inner_(antenna, antennaRate, residual);
   }
+  /// The residual with its gradients (the analytic cost function's Jacobians).
+  double evaluate(const double* p, const double* v, const double* q, Eigen::Vector3d& dp, Eigen::Vector3d& dv,
+                  Eigen::Vector4d& dq) const;
   static ceres::CostFunction* Create(const DoubleDifferencedDopplerFactor& inner, const Eigen::Vector3d& lever,
-                                     const Eigen::Vector3d& bodyRate) {
-    return new ceres::AutoDiffCostFunction<LeverArmDopplerFactor, 1, 3, 3, 4>(
-        new LeverArmDopplerFactor(inner, lever, bodyRate));
-  }
+                                     const Eigen::Vector3d& bodyRate);
 
  private:
   DoubleDifferencedDopplerFactor inner_;

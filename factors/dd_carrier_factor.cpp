@@ -15,10 +15,38 @@ DoubleDifferencedCarrierFactor::DoubleDifferencedCarrierFactor(const DdSatellite
   detail::requirePositive(sigma, kName, "sigma");
 }
 
+double DoubleDifferencedCarrierFactor::evaluate(const double* p, double N_sat, double N_ref, Eigen::Vector3d& dp) const {
+  Eigen::Vector3d dRef;
+  const double geometry = (sagnacRange(sats_.sat, p, dp) - sagnacRange(sats_.ref, p, dRef)) - baseTerm_;
+  dp = (dp - dRef) / sigma_;
+  return (geometry + wavelength_ * (N_sat - N_ref) - observed_) / sigma_;
+}
+
+namespace {
+
+class CarrierCost final : public ceres::SizedCostFunction<1, 3, 1, 1> {
+ public:
+  explicit CarrierCost(const DoubleDifferencedCarrierFactor& factor) : factor_(factor) {}
+  bool Evaluate(double const* const* x, double* residual, double** jacobians) const override {
+    Eigen::Vector3d dp;
+    residual[0] = factor_.evaluate(x[0], x[1][0], x[2][0], dp);
+    if (jacobians) {
+      if (jacobians[0]) Eigen::Map<Eigen::Vector3d>{jacobians[0]} = dp;
+      if (jacobians[1]) jacobians[1][0] = factor_.ambiguityGradient();
+      if (jacobians[2]) jacobians[2][0] = -factor_.ambiguityGradient();
+    }
+    return true;
+  }
+
+ private:
+  DoubleDifferencedCarrierFactor factor_;
+};
+
+}  // namespace
+
 ceres::CostFunction* DoubleDifferencedCarrierFactor::Create(const DdSatellites& sats, double observedMetres,
                                                             double baseTerm, double wavelength, double sigma) {
-  return new ceres::AutoDiffCostFunction<DoubleDifferencedCarrierFactor, 1, 3, 1, 1>(
-      new DoubleDifferencedCarrierFactor(sats, observedMetres, baseTerm, wavelength, sigma));
+  return new CarrierCost(DoubleDifferencedCarrierFactor(sats, observedMetres, baseTerm, wavelength, sigma));
 }
 
 }  // namespace slipguard::factors

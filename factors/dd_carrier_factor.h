@@ -29,6 +29,7 @@
 #include "factors/satellite_range.h"
 
 #include <ceres/autodiff_cost_function.h>
+#include <ceres/sized_cost_function.h>
 
 namespace slipguard::factors {
 
@@ -47,6 +48,14 @@ class DoubleDifferencedCarrierFactor {
     return true;
   }
 
+  /// The residual above at the antenna p (ECEF) with its gradient d r / d p; d r / d N_sat =
+  /// -d r / d N_ref = ambiguityGradient(). For the analytic cost functions (this one's Create
+  /// and the lever-arm adapter's).
+  double evaluate(const double* p, double N_sat, double N_ref, Eigen::Vector3d& dp) const;
+  double ambiguityGradient() const { return wavelength_ / sigma_; }
+
+  /// The analytic cost function (blocks p[3], N_sat[1], N_ref[1]); the template above is its
+  /// automatic-differentiation reference in the tests.
   static ceres::CostFunction* Create(const DdSatellites& sats, double observedMetres, double baseTerm,
                                      double wavelength, double sigma);
 

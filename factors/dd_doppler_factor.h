@@ -21,6 +21,7 @@
 #include "factors/satellite_range.h"
 
 #include <ceres/autodiff_cost_function.h>
+#include <ceres/sized_cost_function.h>
 
 namespace slipguard::factors {
 
@@ -39,6 +40,12 @@ class DoubleDifferencedDopplerFactor {
     return true;
   }
 
+  /// The residual above at the antenna p, v (ECEF) with its gradients d r / d p and d r / d v
+  /// (for the analytic cost functions: this one's Create and the lever-arm adapter's).
+  double evaluate(const double* p, const double* v, Eigen::Vector3d& dp, Eigen::Vector3d& dv) const;
+
+  /// The analytic cost function (blocks p[3], v[3]); the template above is its automatic-
+  /// differentiation reference in the tests.
   static ceres::CostFunction* Create(const DdSatellites& sats, double observedRangeRate, double baseTerm,
                                      double sigma);
 

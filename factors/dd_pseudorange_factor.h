@@ -21,6 +21,7 @@
 #include "factors/satellite_range.h"
 
 #include <ceres/autodiff_cost_function.h>
+#include <ceres/sized_cost_function.h>
 
 namespace slipguard::factors {
 
@@ -38,6 +39,12 @@ class DoubleDifferencedPseudorangeFactor {
     return true;
   }
 
+  /// The residual above at the antenna p (ECEF) with its gradient d r / d p (for the analytic
+  /// cost functions: this one's Create and the lever-arm adapter's).
+  double evaluate(const double* p, Eigen::Vector3d& dp) const;
+
+  /// The analytic cost function (block p[3]); the template above is its automatic-differentiation
+  /// reference in the tests.
   static ceres::CostFunction* Create(const DdSatellites& sats, double observedMetres, double baseTerm,
                                      double sigma);
 

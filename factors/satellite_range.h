@@ -13,6 +13,9 @@
 // e = (s - p) / |s - p| the line of sight:
 //
 //   rho'(s, s', p, v) = e . (s' - v) + (omega_e / c) (s'_x p_y + s_x v_y - s'_y p_x - s_y v_x).
+//
+// The templates serve automatic differentiation (the tests' reference); the double overloads
+// with gradients serve the analytic cost functions the solver uses (3-5x cheaper than Jets).
 #include "slipguard/core/constants.h"
 
 #include <Eigen/Core>
@@ -47,6 +50,30 @@ T sagnacRangeRate(const Eigen::Vector3d& sat, const Eigen::Vector3d& satVel, con
   const T lineOfSightRate = (dx * (satVel.x() - v[0]) + dy * (satVel.y() - v[1]) + dz * (satVel.z() - v[2])) / geometric;
   return lineOfSightRate +
          kOmegaOverC * (satVel.x() * p[1] + sat.x() * v[1] - satVel.y() * p[0] - sat.y() * v[0]);
+}
+
+/// The range of sagnacRange with its gradient d rho / d p (the analytic factors' Jacobians):
+/// -e plus the Sagnac term's (omega_e / c) (-s_y, s_x, 0).
+inline double sagnacRange(const Eigen::Vector3d& sat, const double* p, Eigen::Vector3d& dp) {
+  constexpr double kOmegaOverC = constants::kEarthRotationRate / constants::kSpeedOfLight;
+  const Eigen::Vector3d d = sat - Eigen::Map<const Eigen::Vector3d>(p);
+  const double geometric = d.norm();
+  dp = -d / geometric + kOmegaOverC * Eigen::Vector3d(-sat.y(), sat.x(), 0.0);
+  return geometric + kOmegaOverC * (sat.x() * p[1] - sat.y() * p[0]);
+}
+
+/// The range rate of sagnacRangeRate with its gradients: with d = s - p, w = s' - v, R = |d|,
+///   d rho' / d p = -w / R + (d . w) d / R^3 + (omega_e / c) (-s'_y, s'_x, 0),
+///   d rho' / d v = -d / R + (omega_e / c) (-s_y, s_x, 0).
+inline double sagnacRangeRate(const Eigen::Vector3d& sat, const Eigen::Vector3d& satVel, const double* p,
+                              const double* v, Eigen::Vector3d& dp, Eigen::Vector3d& dv) {
+  constexpr double kOmegaOverC = constants::kEarthRotationRate / constants::kSpeedOfLight;
+  const Eigen::Vector3d d = sat - Eigen::Map<const Eigen::Vector3d>(p);
+  const Eigen::Vector3d w = satVel - Eigen::Map<const Eigen::Vector3d>(v);
+  const double range = d.norm(), lineOfSightRate = d.dot(w) / range;
+  dp = -w / range + lineOfSightRate * d / (range * range) + kOmegaOverC * Eigen::Vector3d(-satVel.y(), satVel.x(), 0.0);
+  dv = -d / range + kOmegaOverC * Eigen::Vector3d(-sat.y(), sat.x(), 0.0);
+  return lineOfSightRate + kOmegaOverC * (satVel.x() * p[1] + sat.x() * v[1] - satVel.y() * p[0] - sat.y() * v[0]);
 }
 
 /// The two satellites of one double difference, at the rover's transmit times (ECEF, m and

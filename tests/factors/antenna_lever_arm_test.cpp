@@ -1,6 +1,7 @@
 // Lever-arm GNSS factors: the antenna position and velocity of a rotated, turning body by hand;
 // each adapter equals its GNSS-only factor evaluated at the antenna; Jacobians of every block
-// against numeric differences.
+// against numeric differences; the analytic adapters equal automatic differentiation of their
+// templates.
 #include "factors/antenna_lever_arm.h"
 
 #include "jacobian_check.h"
@@ -11,6 +12,7 @@
 #include <gtest/gtest.h>
 
 #include <memory>
+#include <random>
 
 namespace slipguard::factors {
 namespace {
@@ -96,6 +98,46 @@ TEST(AntennaLeverArm, AdaptersEqualTheirGnssFactorsAtTheAntennaAndHaveRightJacob
   EXPECT_NEAR(test::evaluateResiduals(*armDoppler, {block(imu), block(vel), block(q)})[0],
               test::evaluateResiduals(*plainDoppler, antennaBlocks)[0], 1e-9);
   EXPECT_TRUE(test::jacobiansMatchNumeric(*armDoppler, {block(imu), block(vel), block(q)}, kTolerance, kStep));
+}
+
+TEST(AntennaLeverArm, AnalyticAdaptersEqualAutomaticDifferentiation) {
+  std::mt19937 rng(31);
+  std::uniform_real_distribution<double> offset(-50.0, 50.0), speed(-20.0, 20.0), axis(-2.0, 2.0),
+      angle(0.0, 360.0), elevation(10.0, 85.0), arm(-0.5, 0.5);
+  for (int trial = 0; trial < 5; ++trial) {
+    const Eigen::Vector3d imu = test::roverPosition() + Eigen::Vector3d(offset(rng), offset(rng), offset(rng));
+    const Eigen::Vector3d vel(speed(rng), speed(rng), speed(rng)), lever(arm(rng), arm(rng), arm(rng));
+    const Eigen::Vector3d rate(0.3 * axis(rng), 0.3 * axis(rng), 0.3 * axis(rng));
+    const Eigen::Quaterniond q = quaternionExp(Eigen::Vector3d(axis(rng), axis(rng), axis(rng)));
+    DdSatellites sats;
+    sats.sat = test::satelliteAt(imu, angle(rng), elevation(rng));
+    sats.ref = test::satelliteAt(imu, angle(rng), elevation(rng));
+    sats.satVelocity = test::satelliteVelocity(sats.sat);
+    sats.refVelocity = test::satelliteVelocity(sats.ref);
+
+    const LeverArmPseudorangeFactor code(DoubleDifferencedPseudorangeFactor(sats, 12.3, 4.0, 0.4), lever);
+    std::unique_ptr<ceres::CostFunction> analyticCode(LeverArmPseudorangeFactor::Create(
+        DoubleDifferencedPseudorangeFactor(sats, 12.3, 4.0, 0.4), lever));
+    const ceres::AutoDiffCostFunction<LeverArmPseudorangeFactor, 1, 3, 4> referenceCode(new LeverArmPseudorangeFactor(code));
+    EXPECT_TRUE(test::sameResidualsAndJacobians(*analyticCode, referenceCode, {block(imu), block(q)}, 3e-8))
+        << "trial " << trial;
+
+    const DoubleDifferencedCarrierFactor innerCarrier(sats, 10.0, 4.0, 0.19, 0.004);
+    std::unique_ptr<ceres::CostFunction> analyticCarrier(LeverArmCarrierFactor::Create(innerCarrier, lever));
+    const ceres::AutoDiffCostFunction<LeverArmCarrierFactor, 1, 3, 4, 1, 1> referenceCarrier(
+        new LeverArmCarrierFactor(innerCarrier, lever));
+    EXPECT_TRUE(test::sameResidualsAndJacobians(*analyticCarrier, referenceCarrier,
+                                                {block(imu), block(q), {12.0}, {-3.0}}, 3e-6))
+        << "trial " << trial;
+
+    const DoubleDifferencedDopplerFactor innerDoppler(sats, 0.7, 0.1, 0.05);
+    std::unique_ptr<ceres::CostFunction> analyticDoppler(LeverArmDopplerFactor::Create(innerDoppler, lever, rate));
+    const ceres::AutoDiffCostFunction<LeverArmDopplerFactor, 1, 3, 3, 4> referenceDoppler(
+        new LeverArmDopplerFactor(innerDoppler, lever, rate));
+    EXPECT_TRUE(test::sameResidualsAndJacobians(*analyticDoppler, referenceDoppler, {block(imu), block(vel), block(q)},
+                                                1e-9))
+        << "trial " << trial;
+  }
 }
 
 }  // namespace

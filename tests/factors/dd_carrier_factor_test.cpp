@@ -77,6 +77,12 @@ TEST(DoubleDifferencedCarrierFactor, JacobiansMatchNumericDifferences) {
         DoubleDifferencedCarrierFactor::Create(c.sats, c.observed, c.baseTerm, kLambdaL1, 0.003));
     const Eigen::Vector3d p = test::roverPosition() + Eigen::Vector3d(offset(rng), offset(rng), offset(rng));
     EXPECT_TRUE(test::jacobiansMatchNumeric(*cost, blocksAt(p, c.nSat + 0.3, c.nRef - 2.7))) << "trial " << trial;
+    // The analytic cost function against automatic differentiation of the template: residuals
+    // to the ranges' rounding (4e-9 m / sigma), Jacobians to 1e-10.
+    const ceres::AutoDiffCostFunction<DoubleDifferencedCarrierFactor, 1, 3, 1, 1> reference(
+        new DoubleDifferencedCarrierFactor(c.sats, c.observed, c.baseTerm, kLambdaL1, 0.003));
+    EXPECT_TRUE(test::sameResidualsAndJacobians(*cost, reference, blocksAt(p, c.nSat + 0.3, c.nRef - 2.7), 3e-6))
+        << "trial " << trial;
   }
 }
 

@@ -83,6 +83,10 @@ TEST(DoubleDifferencedDopplerFactor, JacobiansMatchNumericDifferences) {
     const Eigen::Vector3d p = test::roverPosition() + Eigen::Vector3d(offset(rng), offset(rng), offset(rng));
     const Eigen::Vector3d v(speed(rng), speed(rng), speed(rng));
     EXPECT_TRUE(test::jacobiansMatchNumeric(*cost, blocksAt(p, v))) << "trial " << trial;
+    // The analytic cost function against automatic differentiation of the template.
+    const ceres::AutoDiffCostFunction<DoubleDifferencedDopplerFactor, 1, 3, 3> reference(
+        new DoubleDifferencedDopplerFactor(c.sats, c.observed, c.baseTerm, 0.05));
+    EXPECT_TRUE(test::sameResidualsAndJacobians(*cost, reference, blocksAt(p, v), 1e-9)) << "trial " << trial;
   }
 }
 

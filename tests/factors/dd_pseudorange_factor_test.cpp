@@ -73,6 +73,10 @@ TEST(DoubleDifferencedPseudorangeFactor, JacobianMatchesNumericDifferences) {
         DoubleDifferencedPseudorangeFactor::Create(c.sats, c.observed, c.baseTerm, 0.3));
     const Eigen::Vector3d p = test::roverPosition() + Eigen::Vector3d(offset(rng), offset(rng), offset(rng));
     EXPECT_TRUE(test::jacobiansMatchNumeric(*cost, {{p.x(), p.y(), p.z()}})) << "trial " << trial;
+    // The analytic cost function against automatic differentiation of the template.
+    const ceres::AutoDiffCostFunction<DoubleDifferencedPseudorangeFactor, 1, 3> reference(
+        new DoubleDifferencedPseudorangeFactor(c.sats, c.observed, c.baseTerm, 0.3));
+    EXPECT_TRUE(test::sameResidualsAndJacobians(*cost, reference, {{p.x(), p.y(), p.z()}}, 3e-8)) << "trial " << trial;
   }
 }
 

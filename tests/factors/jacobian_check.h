@@ -1,6 +1,7 @@
 #pragma once
 // Helpers for the factor tests: evaluate a ceres::CostFunction at given parameter blocks, and
-// compare every Jacobian block it returns against central numeric differences.
+// compare every Jacobian block it returns against central numeric differences, or against
+// another cost function's (an analytic one against its automatic-differentiation reference).
 //
 // Step: h_i = 1e-6 * max(|x_i|, 1) (relative). Positions are ~6.4e6 m, so h ~ 6 m; an absolute
 // 1e-4 m step would drown in rounding: a 2e7 m range is only known to ~4e-9 m, which divided
@@ -84,6 +85,51 @@ inline ::testing::AssertionResult jacobiansMatchNumeric(const ceres::CostFunctio
       }
   }
   if (failed) return ::testing::AssertionFailure() << failed << " Jacobian entries differ:" << failures.str();
+  return ::testing::AssertionSuccess();
+}
+
+/// Two cost functions of the same blocks (an analytic one and its automatic-differentiation
+/// reference) give the same residuals, within residualTol (absolute: the two sum ranges of 2e7 m
+/// in different orders), and the same Jacobians, |a - b| <= relTol * max(|b|, 1e-12 * largest
+/// |entry| of that block) (automatic differentiation is exact to rounding).
+inline ::testing::AssertionResult sameResidualsAndJacobians(const ceres::CostFunction& a, const ceres::CostFunction& b,
+                                                            const Blocks& blocks, double residualTol,
+                                                            double relTol = 1e-10) {
+  const int m = a.num_residuals();
+  if (b.num_residuals() != m || a.parameter_block_sizes() != b.parameter_block_sizes())
+    return ::testing::AssertionFailure() << "the cost functions have different shapes";
+  auto evaluate = [&](const ceres::CostFunction& cost, std::vector<double>& residuals,
+                      std::vector<std::vector<double>>& jacobians) {
+    residuals.assign(m, std::nan(""));
+    jacobians.assign(blocks.size(), {});
+    std::vector<double*> pointersOut;
+    for (std::size_t k = 0; k < blocks.size(); ++k) {
+      jacobians[k].assign(static_cast<std::size_t>(m) * blocks[k].size(), std::nan(""));
+      pointersOut.push_back(jacobians[k].data());
+    }
+    const auto p = pointers(blocks);
+    return cost.Evaluate(p.data(), residuals.data(), pointersOut.data());
+  };
+  std::vector<double> ra, rb;
+  std::vector<std::vector<double>> ja, jb;
+  if (!evaluate(a, ra, ja) || !evaluate(b, rb, jb)) return ::testing::AssertionFailure() << "Evaluate failed";
+  std::ostringstream failures;
+  int failed = 0;
+  for (int i = 0; i < m; ++i)
+    if (!(std::abs(ra[i] - rb[i]) <= residualTol)) {
+      ++failed;
+      failures << "\n  residual " << i << ": " << ra[i] << " vs " << rb[i];
+    }
+  for (std::size_t k = 0; k < blocks.size(); ++k) {
+    double largest = 0.0;
+    for (double v : jb[k]) largest = std::max(largest, std::abs(v));
+    for (std::size_t e = 0; e < jb[k].size(); ++e)
+      if (!(std::abs(ja[k][e] - jb[k][e]) <= relTol * std::max(std::abs(jb[k][e]), 1e-12 * largest))) {
+        ++failed;
+        failures << "\n  block " << k << " entry " << e << ": " << ja[k][e] << " vs " << jb[k][e];
+      }
+  }
+  if (failed) return ::testing::AssertionFailure() << failed << " values differ:" << failures.str();
   return ::testing::AssertionSuccess();
 }
 
