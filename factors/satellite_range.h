@@ -15,7 +15,8 @@
 //   rho'(s, s', p, v) = e . (s' - v) + (omega_e / c) (s'_x p_y + s_x v_y - s'_y p_x - s_y v_x).
 //
 // The templates serve automatic differentiation (the tests' reference); the double overloads
-// with gradients serve the analytic cost functions the solver uses (3-5x cheaper than Jets).
+// with gradients serve the analytic cost functions the solver uses (the sliding window with the
+// IMU cluster spent half the time in Jacobians with Jets).
 #include "slipguard/core/constants.h"
 
 #include <Eigen/Core>

@@ -129,7 +129,7 @@ SolveRunReport runWindowSolve(const io::SolveConfig& config, WarningLog& warning
   io::writePosHeader(laggedFile.stream(), io::PosFormat::LatLonHeight,
                      posHeader(config, "each state as it leaves the window"));
 
-  std::vector<double> latency, solveLatency;
+  std::vector<double> latency, solveLatency, computeTime;
   EpochCounts head, lagged;
   auto count = [](EpochCounts& c, const EpochSolution& e) {
     (e.quality == 1 ? c.fixed : e.quality == 2 ? c.floating : e.quality == 7 ? c.bridged : c.codeOnly) += 1;
@@ -182,8 +182,11 @@ SolveRunReport runWindowSolve(const io::SolveConfig& config, WarningLog& warning
       const auto t1 = Clock::now();
       const EpochSolution e = smoother->add(step);
       solveLatency.push_back(since(t1));
-      writeHead(e, lastBase ? step.time - *lastBase : 0.0, step.time == epoch.time ? since(readAt) : since(t1));
+      const Clock::time_point start = step.time == epoch.time ? readAt : t1;
+      writeHead(e, lastBase ? step.time - *lastBase : 0.0, since(start));
       count(head, e);
+      smoother->marginalizeLeaving();  // after the answer is out: not in its latency
+      computeTime.push_back(since(start));
       writeLagged(smoother->takeLagged());
     }
     lastTime = epoch.time;
@@ -298,6 +301,10 @@ SolveRunReport runWindowSolve(const io::SolveConfig& config, WarningLog& warning
                          .add("fix_rate", rate(lagged, lagged.fixed)))
       .add("latency", latencyJson(latency).add("solve_median_ms", 1e3 * percentile(solveLatency, 50))
                                               .add("solve_p99_ms", 1e3 * percentile(solveLatency, 99))
+                                              // with the marginalisation after the answer: the
+                                              // epoch's whole compute, the bound on the input rate
+                                              .add("compute_median_ms", 1e3 * percentile(computeTime, 50))
+                                              .add("compute_p99_ms", 1e3 * percentile(computeTime, 99))
                                               .add("realtime", run.realtime)
                                               .add("imu_alignment_wait_s", alignmentWaitS))
       .add("systems", config.systems)
@@ -313,6 +320,7 @@ SolveRunReport runWindowSolve(const io::SolveConfig& config, WarningLog& warning
                          .add("fixing_validated", st.fixingValidated)
                          .add("solves", st.solves)
                          .add("solver_iterations", st.solverIterations)
+                         .add("levenberg_marquardt_solves", st.ceresSolves)
                          .add("solves_not_converged", st.solvesNotConverged)
                          .add("covariance_failures", st.covarianceFailures)
                          .add("max_prior_rows", st.maxPriorRows))

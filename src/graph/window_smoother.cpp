@@ -46,6 +46,7 @@ WindowSmoother::~WindowSmoother() = default;
 EpochSolution WindowSmoother::add(const SessionEpoch& epoch) {
   if (!window_.empty() && !(epoch.time - window_.back()->epoch.time > 0.0))
     throw Error("window: epoch " + epoch.time.toString(1) + " is not later than the one before");
+  marginalizeLeaving();
   addState(epoch);
   Slot& head = *window_.back();
   if (epoch.imuOnly) {  // no GNSS: the IMU's prediction is the solution
@@ -53,8 +54,6 @@ EpochSolution WindowSmoother::add(const SessionEpoch& epoch) {
     linearize(lin);
     EpochSolution out = solutionOf(head, false);
     out.quality = 7;
-    while (window_.size() > 1 && head.epoch.time - window_.front()->epoch.time > options_.windowSeconds + 1e-6)
-      marginalizeOldest();
     ++stats_.epochs;
     return out;
   }
@@ -76,10 +75,14 @@ EpochSolution WindowSmoother::add(const SessionEpoch& epoch) {
     if (holds_.size() != holdsBefore) haveCovariance = linearize(lin);
   }
   EpochSolution out = solutionOf(head, haveCovariance);
-  while (window_.size() > 1 && head.epoch.time - window_.front()->epoch.time > options_.windowSeconds + 1e-6)
-    marginalizeOldest();
   ++stats_.epochs;
   return out;
+}
+
+void WindowSmoother::marginalizeLeaving() {
+  while (window_.size() > 1 &&
+         window_.back()->epoch.time - window_.front()->epoch.time > options_.windowSeconds + 1e-6)
+    marginalizeOldest();
 }
 
 std::vector<EpochSolution> WindowSmoother::takeLagged() {
@@ -89,6 +92,7 @@ std::vector<EpochSolution> WindowSmoother::takeLagged() {
 }
 
 std::vector<EpochSolution> WindowSmoother::finish() {
+  marginalizeLeaving();
   std::vector<EpochSolution> out = takeLagged();
   if (window_.empty()) return out;
   // The end of the input: the window solved to convergence (the per-epoch budget no longer applies).
@@ -197,71 +201,149 @@ Eigen::Vector3d WindowSmoother::bodyRateOf(const Slot& slot) const {
          Eigen::Map<const ins::ImuBias>(slot.state.bias).head<3>();
 }
 
+namespace {
+
+// Ends a per-epoch Ceres solve once a step changes the cost by at most `tolerance`: a successful
+// step that small (settled), or a rejected one whose increase is within the cost's rounding.
+class SettledCallback : public ceres::IterationCallback {
+ public:
+  explicit SettledCallback(double tolerance) : tolerance_(tolerance) {}
+  ceres::CallbackReturnType operator()(const ceres::IterationSummary& it) override {
+    if (it.iteration > 0 && std::abs(it.cost_change) <= tolerance_) {
+      settled_ = true;
+      return ceres::SOLVER_TERMINATE_SUCCESSFULLY;
+    }
+    return ceres::SOLVER_CONTINUE;
+  }
+  bool settled() const { return settled_; }
+
+ private:
+  double tolerance_;
+  bool settled_ = false;
+};
+
+std::vector<std::vector<double>> valuesOf(const ceres::Problem& problem, const BlockLayout& layout) {
+  std::vector<std::vector<double>> values;
+  for (double* b : layout.blocks) values.emplace_back(b, b + problem.ParameterBlockSize(b));
+  return values;
+}
+
+void restore(const BlockLayout& layout, const std::vector<std::vector<double>>& values) {
+  for (std::size_t i = 0; i < layout.blocks.size(); ++i) std::copy(values[i].begin(), values[i].end(), layout.blocks[i]);
+}
+
+}  // namespace
+
+BlockLayout WindowSmoother::layout() const {
+  std::vector<double*> blocks;
+  for (const auto& slot : window_) {
+    blocks.push_back(slot->state.position);
+    blocks.push_back(slot->state.velocity);
+    if (hasImu()) {
+      blocks.push_back(slot->state.attitude);
+      blocks.push_back(slot->state.bias);
+    }
+  }
+  for (const int id : activeArcs_) blocks.push_back(const_cast<double*>(&arcs_[id].value));
+  if (static_cast<int>(blocks.size()) != problem_->NumParameterBlocks())
+    throw Error("window: " + std::to_string(problem_->NumParameterBlocks()) + " parameter blocks in the problem, " +
+                std::to_string(blocks.size()) + " known");
+  return BlockLayout(*problem_, std::move(blocks));
+}
+
+// Gauss-Newton on the window's dense normal equations: each epoch starts within centimetres
+// (the prediction, the last solution), where Levenberg-Marquardt with the window's wide trust
+// region takes the same steps; a step that raises the cost, or normal equations that are not
+// positive definite, hand the epoch to Ceres' Levenberg-Marquardt (solveWithCeres). The solve
+// ends with a step that lowers the cost by at most settledCostChange (predicted from the normal
+// equations: 1/2 g^T H^-1 g) and keeps that linearisation for linearize(): the covariance of the
+// point before that last step, which is within 0.1 sigma of it.
 void WindowSmoother::solve() {
   const PhaseTimer timer(stats_.solveSeconds);
-  ceres::Solver::Options o = SessionProblem::solverOptions(options_.maxIterations);
-  // (Sparse normal Cholesky: dense normal equations of the ~6000 x 130 window Jacobian cost
-  // twice as much, measured.)
+  ++stats_.solves;
+  solved_.reset();
+  const BlockLayout blocks = layout();
+  const NormalEquationsBuilder builder(*problem_, blocks);
+  const double tolerance = options_.settledCostChange;
+  std::vector<std::vector<double>> before;  // the values before the last step
+  double costBefore = 0.0;
+  for (int iteration = 0; iteration < options_.maxIterations; ++iteration) {
+    const NormalEquations ne = builder.build();
+    // The cost at the last step's end comes with these equations: a step that raised it more
+    // than rounding is not the near-linear case.
+    if (!before.empty() && !(ne.cost <= costBefore + tolerance)) {
+      restore(blocks, before);
+      return solveWithCeres();
+    }
+    auto lin = std::make_unique<Linearization>();
+    lin->layout = blocks;
+    lin->factor.compute(ne.H);
+    if (lin->factor.info() != Eigen::Success) return solveWithCeres();
+    const Eigen::VectorXd step = -lin->factor.solve(ne.g);
+    if (!step.allFinite()) return solveWithCeres();
+    const double predicted = -0.5 * ne.g.dot(step);  // 1/2 g^T H^-1 g
+    before = valuesOf(*problem_, blocks);
+    costBefore = ne.cost;
+    applyStep(*problem_, blocks, step);
+    ++stats_.solverIterations;
+    if (predicted <= tolerance) {  // settled
+      lastConverged_ = true;
+      solved_ = SolvedLinearization{std::move(lin), fingerprint()};
+      return;
+    }
+  }
+  lastConverged_ = false;
+  ++stats_.solvesNotConverged;
+}
 
+WindowSmoother::ProblemFingerprint WindowSmoother::fingerprint() const {
+  ProblemFingerprint f;
+  f.layout = layout().blocks;
+  for (double* b : f.layout) f.values.insert(f.values.end(), b, b + problem_->ParameterBlockSize(b));
+  f.residualBlocks = problem_->NumResidualBlocks();
+  f.robust = losses_.robust();
+  return f;
+}
+
+void WindowSmoother::solveWithCeres() {
+  ++stats_.ceresSolves;
+  solved_.reset();
+  ceres::Solver::Options o = SessionProblem::solverOptions(options_.maxIterations);
   if (options_.maxSolverSeconds > 0) o.max_solver_time_in_seconds = options_.maxSolverSeconds;
   o.initial_trust_region_radius = options_.initialTrustRegionRadius;
-  // Each epoch starts from the last solution and a prediction: a step below 0.1 mm in the
-  // parameters (|x| ~ 1e8 with the SD ambiguities in cycles) or a relative cost change below 1e-8
-  // is converged for a per-epoch answer; the batch's 1e-14 would spend most iterations there.
   o.parameter_tolerance = 1e-12;
   o.function_tolerance = 1e-8;
   o.logging_type = ceres::SILENT;
+  SettledCallback settled(options_.settledCostChange);
+  o.callbacks.push_back(&settled);
   ceres::Solver::Summary summary;
   ceres::Solve(o, problem_.get(), &summary);
-  // The iteration budget ends a solve whose last step lowered the cost (1/2 chi^2) by at most
-  // 0.005: a step of at most 0.1 sigma along its direction. Settled for this epoch (the next one
-  // goes on from it), not a failure to converge.
-  const bool settled = summary.termination_type == ceres::NO_CONVERGENCE && !summary.iterations.empty() &&
-                       std::abs(summary.iterations.back().cost_change) <= 0.005;
-  lastConverged_ = summary.termination_type == ceres::CONVERGENCE || settled;
+  lastConverged_ = summary.termination_type == ceres::CONVERGENCE || settled.settled();
   if (!lastConverged_) ++stats_.solvesNotConverged;
-  ++stats_.solves;
   stats_.solverIterations += summary.iterations.empty() ? 0 : summary.iterations.size() - 1;
 }
 
 bool WindowSmoother::linearize(Linearization& lin, bool allPositions) {
   const PhaseTimer timer(stats_.linearizeSeconds);
-  lin = Linearization();
-  for (const auto& slot : window_) {
-    lin.blocks.push_back(slot->state.position);
-    lin.blocks.push_back(slot->state.velocity);
-    if (hasImu()) {
-      lin.blocks.push_back(slot->state.attitude);
-      lin.blocks.push_back(slot->state.bias);
+  // The last solve's linearisation when nothing changed since (in add() it always directly
+  // follows a solve); else the normal equations again.
+  if (solved_ && solved_->at == fingerprint()) {
+    lin = std::move(*solved_->linearization);
+    solved_.reset();
+  } else {
+    solved_.reset();
+    lin = Linearization();
+    lin.layout = layout();
+    lin.factor.compute(normalEquations(*problem_, lin.layout).H);
+    if (lin.factor.info() != Eigen::Success) {
+      ++stats_.covarianceFailures;
+      return false;
     }
-  }
-  for (const int id : activeArcs_) lin.blocks.push_back(&arcs_[id].value);
-  if (static_cast<int>(lin.blocks.size()) != problem_->NumParameterBlocks())
-    throw Error("window: " + std::to_string(problem_->NumParameterBlocks()) + " parameter blocks in the problem, " +
-                std::to_string(lin.blocks.size()) + " known");
-  Eigen::Index at = 0;
-  for (double* b : lin.blocks) {
-    lin.offset[b] = at;
-    at += problem_->ParameterBlockTangentSize(b);
-  }
-  ceres::Problem::EvaluateOptions eo;
-  eo.parameter_blocks = lin.blocks;
-  eo.apply_loss_function = true;
-  ceres::CRSMatrix J;
-  problem_->Evaluate(eo, nullptr, nullptr, nullptr, &J);
-  const Eigen::Map<const Eigen::SparseMatrix<double, Eigen::RowMajor, int>> Js(
-      J.num_rows, J.num_cols, static_cast<Eigen::Index>(J.values.size()), J.rows.data(), J.cols.data(),
-      J.values.data());
-  const Eigen::SparseMatrix<double> Hs = Js.transpose() * Js;
-  lin.factor.compute(Eigen::MatrixXd(Hs));
-  if (lin.factor.info() != Eigen::Success) {
-    ++stats_.covarianceFailures;
-    return false;
   }
   // Position sigmas of the states written next: the head now, those that leave the window after
   // this epoch (all at the end of the input); 3 covariance columns each.
   auto positionCovarianceOf = [&](Slot& slot) {
-    const Eigen::Index o = lin.offset.at(slot.state.position);
+    const Eigen::Index o = lin.layout.offset.at(slot.state.position);
     for (int c = 0; c < 3; ++c) slot.positionCovariance.col(c) = lin.column(o + c).segment<3>(o);
     slot.hasCovariance = true;
   };

@@ -1,6 +1,7 @@
 #pragma once
 // The pieces of graph::WindowSmoother its two source files share (window_smoother.cpp: states,
 // solve, covariance, marginalisation; window_arcs.cpp: arcs, slips and integer fixing).
+#include "slipguard/graph/normal_equations.h"
 #include "slipguard/graph/window_smoother.h"
 
 #include <Eigen/Cholesky>
@@ -25,8 +26,7 @@ struct WindowSmoother::Slot {
 // needs those of the positions and, while something is to be fixed or repaired, of a few arcs,
 // O(n^2) each instead of O(n^3) for the whole inverse.
 struct WindowSmoother::Linearization {
-  std::vector<double*> blocks;
-  std::map<const double*, Eigen::Index> offset;  // tangent offset of each block
+  BlockLayout layout;  // every parameter block of the window and its tangent offset
   Eigen::LLT<Eigen::MatrixXd> factor;
   mutable std::map<Eigen::Index, Eigen::VectorXd> columns;
   const Eigen::VectorXd& column(Eigen::Index i) const {
@@ -38,7 +38,7 @@ struct WindowSmoother::Linearization {
     }
     return it->second;
   }
-  double covariance(const double* a, const double* b) const { return column(offset.at(b))(offset.at(a)); }
+  double covariance(const double* a, const double* b) const { return column(layout.offset.at(b))(layout.offset.at(a)); }
   double variance(const double* a) const { return covariance(a, a); }
 };
 

@@ -69,7 +69,7 @@ TEST(WindowSmoother, WindowLongerThanTheSessionEqualsTheBatchFloatSolution) {
   for (std::size_t k = 0; k < states.size(); ++k)
     worst = std::max(worst, (states[k].position - batch.antennaPosition(static_cast<int>(k))).norm());
   std::cout << "window (no marginalisation) vs batch float: largest position difference " << worst * 1e6 << " um\n";
-  EXPECT_LT(worst, 2e-5);  // measured 7.7 um (the solvers' stopping tolerances)
+  EXPECT_LT(worst, 2e-5);  // measured 12.6 um (the solvers' stopping tolerances)
 }
 
 // A 10 s window over nagoya_static processed as kinematic: the head solution (each epoch as it
@@ -216,7 +216,7 @@ TEST(WindowSmoother, SimDriveWithTheImuClusterBesideBatch) {
   const auto head = scoreAgainstTruth(solutionOf(config), truth);
   print("sim_drive_a window head (cluster)", head);
   EXPECT_GE(head.epochs, 350u);
-  EXPECT_GE(head.fixRate, 0.98);  // measured 99.2 %: 3 float epochs in the first minute
+  EXPECT_GE(head.fixRate, 0.995);  // measured 100 % (99.2 % before the solve stopped at 0.1 sigma steps)
   EXPECT_EQ(head.wrongFixRate, 0.0);
   EXPECT_LT(head.horizontalRms, 0.0042);  // measured 3.66 mm (batch 3.40)
   EXPECT_EQ(head.bridged, 10u);     // the 2 s outage and the 8 s tunnel

@@ -31,6 +31,7 @@
 #include "slipguard/graph/imu_session.h"
 #include "slipguard/graph/epoch_factors.h"
 #include "slipguard/graph/marginalization.h"
+#include "slipguard/graph/normal_equations.h"
 
 #include <ceres/ceres.h>
 #include <ceres/manifold.h>
@@ -55,6 +56,11 @@ struct WindowOptions {
   // budget ran out while an IMU window's attitude settled (sim_drive_a with the cluster: 96.1 %
   // fixed with it, 99.2 % with this).
   double initialTrustRegionRadius = 1e8;
+  // A per-epoch solve stops at the first step that lowers the cost (1/2 chi^2) by at most this:
+  // a Gauss-Newton step of 0.1 sigma along its direction, the next one ~1e-5 (measured on
+  // sim_drive_a). Ceres' relative tolerances alone went on with rejected steps at the cost's
+  // rounding noise (~1e-5): 4-10 iterations per epoch instead of 2-3.
+  double settledCostChange = 0.005;
   double maxSolverSeconds = 0.0;      // per solve (Ceres' wall-clock limit; 0: none, so results do
                                       // not depend on the machine's speed: the iterations bound it)
   bool slipRepair = true;
@@ -82,6 +88,7 @@ struct WindowSlip {
 struct WindowStatistics {
   std::size_t epochs = 0, marginalized = 0, arcs = 0, holds = 0, holdsTakenBack = 0;
   std::size_t solves = 0, solverIterations = 0;
+  std::size_t ceresSolves = 0;  // solves handed from Gauss-Newton to Ceres' Levenberg-Marquardt
   std::size_t fixingAttempts = 0, fixingValidated = 0, solvesNotConverged = 0, covarianceFailures = 0;
   std::size_t outliersDownWeighted = 0;
   int maxPriorRows = 0;
@@ -99,10 +106,15 @@ class WindowSmoother {
   WindowSmoother(const WindowSmoother&) = delete;
   WindowSmoother& operator=(const WindowSmoother&) = delete;
 
-  /// Adds the next epoch (later than the one before), solves, fixes, marginalises; returns the
-  /// head state's solution. An epoch marked imuOnly (a GNSS gap of an IMU session, or a rover
-  /// epoch without base) gets a state with the IMU factors alone: its prediction, Q = 7.
+  /// Adds the next epoch (later than the one before), solves, fixes; returns the head state's
+  /// solution. An epoch marked imuOnly (a GNSS gap of an IMU session, or a rover epoch without
+  /// base) gets a state with the IMU factors alone: its prediction, Q = 7. The states that the
+  /// new head pushes out of the window stay until marginalizeLeaving() (called first by the next
+  /// add() if not before): a real-time caller writes the head's answer, then marginalises.
   EpochSolution add(const SessionEpoch& epoch);
+  /// Marginalises the states older than the window behind the head (their lagged solutions
+  /// then wait in takeLagged()).
+  void marginalizeLeaving();
   /// The smoothed solutions of the states that left the window since the last call.
   std::vector<EpochSolution> takeLagged();
   /// At the end of the input: the states still in the window, as lagged solutions.
@@ -139,7 +151,9 @@ class WindowSmoother {
   void addArcs(Slot& slot, std::vector<int>& newArcs);
   void addArcBlock(int arc, std::optional<SlipDecisionRecord> slip);
   void initialiseNewArcs(const Slot& slot, const std::vector<int>& newArcs);
+  BlockLayout layout() const;
   void solve();
+  void solveWithCeres();
   void detectSlips(Slot& slot);
   bool linearize(Linearization& out, bool allPositions = false);
   void decidePendingSlips(const Linearization& lin);
@@ -171,6 +185,22 @@ class WindowSmoother {
   int nextIndex_ = 0;
   double lastRatio_ = 0;
   bool lastConverged_ = true;
+  // What the problem was when the last solve linearised it (linearize() reuses that only if equal).
+  struct ProblemFingerprint {
+    std::vector<double*> layout;
+    std::vector<double> values;
+    int residualBlocks = 0;
+    bool robust = false;
+    bool operator==(const ProblemFingerprint& o) const {
+      return layout == o.layout && values == o.values && residualBlocks == o.residualBlocks && robust == o.robust;
+    }
+  };
+  ProblemFingerprint fingerprint() const;
+  struct SolvedLinearization {
+    std::unique_ptr<Linearization> linearization;
+    ProblemFingerprint at;
+  };
+  std::optional<SolvedLinearization> solved_;
 };
 
 }  // namespace slipguard::graph
