@@ -2,6 +2,7 @@
 
 #include "factors/antenna_lever_arm.h"
 #include "factors/attitude_prior_factor.h"
+#include "factors/attitude_random_walk_factor.h"
 #include "factors/bias_random_walk_factor.h"
 #include "factors/dd_carrier_factor.h"
 #include "factors/dd_doppler_factor.h"
@@ -161,6 +162,21 @@ std::vector<FactorRecord> addImuFactors(ceres::Problem& problem, const ImuSessio
   return records;
 }
 
+std::vector<FactorRecord> addImuGapFactors(ceres::Problem& problem, const ImuSession& imu, NavState& a, NavState& b, int k,
+                                           double motionQHorizontal, double motionQVertical, double attitudeQ) {
+  const double dt = b.time - a.time;
+  std::vector<FactorRecord> records{addMotionFactor(problem, a, b, k, motionQHorizontal, motionQVertical), {}, {}};
+  records[1].kind = FactorKind::AttitudeWalk;
+  records[1].epoch = k;
+  records[1].block =
+      problem.AddResidualBlock(factors::AttitudeRandomWalkFactor::Create(dt, attitudeQ), nullptr, a.attitude, b.attitude);
+  records[2].kind = FactorKind::BiasWalk;
+  records[2].epoch = k;
+  records[2].block = problem.AddResidualBlock(
+      new factors::BiasRandomWalkFactor(dt, imu.gyroRandomWalk, imu.accelRandomWalk), nullptr, a.bias, b.bias);
+  return records;
+}
+
 std::vector<FactorRecord> addInitialStatePriors(ceres::Problem& problem, NavState& s, int k, const Eigen::Quaterniond& attitude,
                                                 const ins::ImuBias& bias, const Eigen::Vector3d& attitudeSigma,
                                                 double gyroBiasSigma, double accelBiasSigma) {
@@ -201,7 +217,8 @@ FactorResidual evaluateFactor(const ceres::Problem& problem, const FactorRecord&
   FactorResidual out;
   // Factors of several residuals report the norm of their whitened residual vector.
   const bool vector = factor.kind == FactorKind::Motion || factor.kind == FactorKind::Imu ||
-                      factor.kind == FactorKind::BiasWalk || factor.kind == FactorKind::StatePrior;
+                      factor.kind == FactorKind::BiasWalk || factor.kind == FactorKind::AttitudeWalk ||
+                      factor.kind == FactorKind::StatePrior;
   out.normalized = vector ? std::sqrt(2.0 * cost) : residuals[0];
   out.residual = out.normalized * factor.sigma;
   if (loss) {

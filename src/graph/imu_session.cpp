@@ -42,6 +42,12 @@ const ins::InertialSample& ImuSession::nearest(const GpsTime& t) const {
   return *it;
 }
 
+bool ImuSession::covers(const GpsTime& a, const GpsTime& b) const {
+  for (const auto& [from, to] : gaps)
+    if (from - b < 0.0 && a - to < 0.0) return false;  // (from, to) overlaps (a, b)
+  return true;
+}
+
 ImuSession readImuSession(const io::SolveConfig& config, WarningLog& warnings, const io::ProgressFn& progress,
                           const ImuSessionOptions& options) {
   const imu::ClusterDescription cluster = imu::readClusterDescription(config.cluster);
@@ -76,7 +82,12 @@ ImuSession readImuSession(const io::SolveConfig& config, WarningLog& warnings, c
       char buf[160];
       std::snprintf(buf, sizeof buf, "the fused IMU has a gap of %.2f s from %s (longest bridged: %.2f s)",
                     x.t - s.samples.back().t, s.samples.back().t.toString(2).c_str(), options.maxBridgedGapS);
-      throw Error(buf, config.imu);
+      if (!options.keepGaps)
+        throw Error(std::string(buf) + "; the batch needs the IMU throughout (mode: window goes on across a gap)",
+                    config.imu);
+      warnings.warn(kWarnImuGap, std::string(buf) + ": the states across it are tied by a motion model, not the IMU",
+                    config.imu);
+      s.gaps.emplace_back(s.samples.back().t, x.t);
     }
     s.samples.push_back(x);
   }

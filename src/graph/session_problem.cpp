@@ -18,6 +18,7 @@ const char* toString(FactorKind kind) {
     case FactorKind::Motion: return "motion";
     case FactorKind::Imu: return "imu";
     case FactorKind::BiasWalk: return "bias_walk";
+    case FactorKind::AttitudeWalk: return "attitude_walk";
     case FactorKind::StatePrior: return "state_prior";
     case FactorKind::AmbiguityPrior: return "ambiguity_prior";
     case FactorKind::AmbiguityHold: return "hold";

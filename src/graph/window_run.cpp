@@ -100,7 +100,11 @@ SolveRunReport runWindowSolve(const io::SolveConfig& config, WarningLog& warning
   mallopt(M_TOP_PAD, 16 << 20);
   SessionReader reader(config, warnings, true);  // a base that stops: the rover goes on
   std::optional<ImuSession> imu;
-  if (!config.imu.empty()) imu = readImuSession(config, warnings);
+  if (!config.imu.empty()) {
+    ImuSessionOptions imuOptions;
+    imuOptions.keepGaps = true;  // the run goes on across a gap of the IMU log (the motion model)
+    imu = readImuSession(config, warnings, {}, imuOptions);
+  }
   const double interval = reader.session().interval > 0 ? reader.session().interval : 1.0;
   WindowOptions options;
   options.smoother = smootherOptions(config, interval);
@@ -155,7 +159,8 @@ SolveRunReport runWindowSolve(const io::SolveConfig& config, WarningLog& warning
   // A rover epoch after the base ended: an IMU-only state while the bridge lasts, else its SPP.
   auto process = [&](const SessionEpoch& epoch, Clock::time_point readAt) {
     if (!epoch.roverOnly) lastBase = epoch.time - epoch.baseAgeSeconds;
-    if (epoch.roverOnly && !(imu && lastGnss && epoch.time - *lastGnss <= config.maxImuBridgeSeconds)) {
+    const bool imuBridges = imu && lastTime && imu->covers(*lastTime, epoch.time);  // no IMU gap since the last state
+    if (epoch.roverOnly && !(imuBridges && lastGnss && epoch.time - *lastGnss <= config.maxImuBridgeSeconds)) {
       EpochSolution e;
       e.time = epoch.time;
       e.position = epoch.sppPosition;
@@ -166,7 +171,7 @@ SolveRunReport runWindowSolve(const io::SolveConfig& config, WarningLog& warning
       return;
     }
     std::vector<SessionEpoch> steps;
-    if (imu && lastTime) {
+    if (imuBridges) {
       const double gap = epoch.time - *lastTime;
       const int missing = static_cast<int>(std::lround(gap / interval)) - 1;
       for (int m = 1; m <= missing && gap <= config.maxImuBridgeSeconds; ++m) {
@@ -321,6 +326,8 @@ SolveRunReport runWindowSolve(const io::SolveConfig& config, WarningLog& warning
                          .add("solves", st.solves)
                          .add("solver_iterations", st.solverIterations)
                          .add("levenberg_marquardt_solves", st.ceresSolves)
+                         .add("imu_gaps", imu ? imu->gaps.size() : 0)
+                         .add("imu_gap_states", st.imuGapStates)
                          .add("solves_not_converged", st.solvesNotConverged)
                          .add("covariance_failures", st.covarianceFailures)
                          .add("max_prior_rows", st.maxPriorRows))

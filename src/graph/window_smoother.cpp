@@ -158,6 +158,20 @@ void WindowSmoother::addImuState(Slot& slot) {
     q = options_.initialAttitude.coeffs();
     bias = options_.initialBias;
     p -= options_.initialAttitude * imu.leverArm;  // the SPP is the antenna's
+  } else if (!imu.covers(window_.back()->state.time, s.time)) {  // an IMU gap: the motion model
+    NavState& a = window_.back()->state;
+    const double dt = s.time - a.time;
+    v = Eigen::Map<const Eigen::Vector3d>(a.velocity);
+    p = Eigen::Map<const Eigen::Vector3d>(a.position) + v * dt;
+    q = Eigen::Map<const Eigen::Vector4d>(a.attitude);
+    bias = Eigen::Map<const ins::ImuBias>(a.bias);
+    problem_->AddParameterBlock(s.attitude, 4, &quaternionManifold_);
+    problem_->AddParameterBlock(s.bias, 6);
+    for (const auto& r : addImuGapFactors(*problem_, imu, a, s, slot.index, po.motionQHorizontal, po.motionQVertical,
+                                          options_.imuGapAttitudeQ))
+      slot.factors.push_back(r);
+    ++stats_.imuGapStates;
+    return;
   } else {
     NavState& a = window_.back()->state;
     const ins::ImuBias linearisation = Eigen::Map<const ins::ImuBias>(a.bias);
@@ -342,9 +356,27 @@ bool WindowSmoother::linearize(Linearization& lin, bool allPositions) {
   }
   // Position sigmas of the states written next: the head now, those that leave the window after
   // this epoch (all at the end of the input); 3 covariance columns each.
+  // With the IMU it is the antenna's, p + C l: the attitude's uncertainty (small while the IMU
+  // observes it, not across an IMU gap) moves it by -[C l]x dtheta (Ceres' quaternion tangent is
+  // a rotation in ECEF, q <- Exp(dtheta) q).
   auto positionCovarianceOf = [&](Slot& slot) {
     const Eigen::Index o = lin.layout.offset.at(slot.state.position);
-    for (int c = 0; c < 3; ++c) slot.positionCovariance.col(c) = lin.column(o + c).segment<3>(o);
+    Eigen::Matrix<double, 3, Eigen::Dynamic> J = Eigen::Matrix3d::Identity();
+    std::vector<Eigen::Index> at{o, o + 1, o + 2};
+    if (hasImu()) {
+      const Eigen::Quaterniond C(Eigen::Map<const Eigen::Vector4d>(slot.state.attitude));
+      const Eigen::Vector3d arm = C * options_.smoother.problem.imu->leverArm;
+      Eigen::Matrix3d skew;
+      skew << 0, -arm.z(), arm.y(), arm.z(), 0, -arm.x(), -arm.y(), arm.x(), 0;
+      J.conservativeResize(3, 6);
+      J.rightCols<3>() = -skew;
+      const Eigen::Index a = lin.layout.offset.at(slot.state.attitude);
+      at.insert(at.end(), {a, a + 1, a + 2});
+    }
+    Eigen::MatrixXd S(at.size(), at.size());
+    for (std::size_t c = 0; c < at.size(); ++c)
+      for (std::size_t r = 0; r < at.size(); ++r) S(r, c) = lin.column(at[c])(at[r]);
+    slot.positionCovariance = J * S * J.transpose();
     slot.hasCovariance = true;
   };
   const GpsTime& head = window_.back()->epoch.time;
@@ -359,7 +391,7 @@ EpochSolution WindowSmoother::solutionOf(const Slot& slot, bool current) const {
   e.time = slot.epoch.time;
   e.position = Eigen::Map<const Eigen::Vector3d>(slot.state.position);
   e.velocity = Eigen::Map<const Eigen::Vector3d>(slot.state.velocity);
-  if (hasImu()) {  // the IMU state's antenna (the covariance is the IMU point's: the arm is ~0.1 m)
+  if (hasImu()) {  // the IMU state's antenna (positionCovariance is the antenna's too)
     const ImuSession& imu = *options_.smoother.problem.imu;
     e.attitude = Eigen::Quaterniond(Eigen::Map<const Eigen::Vector4d>(slot.state.attitude));
     e.bias = Eigen::Map<const ins::ImuBias>(slot.state.bias);

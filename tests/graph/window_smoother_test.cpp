@@ -36,6 +36,12 @@ void print(const std::string& name, const io::AccuracyScore& s) {
 
 std::string summaryOf(const io::SolveConfig& config) { return readFile(config.outputDir + "/summary.json"); }
 
+// The first number after "key": in summary.json (-1 when absent).
+double summaryNumber(const std::string& summary, const std::string& key) {
+  const auto at = summary.find("\"" + key + "\"");
+  return at == std::string::npos ? -1.0 : std::stod(summary.substr(summary.find(':', at) + 1));
+}
+
 // With a window longer than the session nothing is marginalised: the final window is the batch
 // problem (same factors) and its float solution is the batch's float solution.
 TEST(WindowSmoother, WindowLongerThanTheSessionEqualsTheBatchFloatSolution) {
@@ -120,10 +126,7 @@ TEST(WindowSmoother, SimDriveSlipsRepairedInsideTheWindow) {
   EXPECT_EQ(slips.falseAlarms, 0u);
   // Every repair within 2 epochs of its slip (the window's repair latency).
   const std::string summary = summaryOf(config);
-  const auto number = [&](const std::string& key) {
-    const auto at = summary.find("\"" + key + "\"");
-    return at == std::string::npos ? -1.0 : std::stod(summary.substr(summary.find(':', at) + 1));
-  };
+  const auto number = [&](const std::string& key) { return summaryNumber(summary, key); };
   EXPECT_EQ(number("repaired"), number("repaired_within_2_epochs"));
   EXPECT_LE(number("repair_latency_epochs_max"), 2.0);
 
@@ -269,6 +272,41 @@ TEST(WindowSmoother, BaseThatStopsIsBridgedByTheImuThenSingle) {
   EXPECT_EQ(bridged, 10u);
   EXPECT_GT(single, 100u);
   EXPECT_LT(worstBridged, 0.2);  // measured 13 cm after 10 s on the cluster
+}
+
+// An IMU that stops for 3 s mid-drive (sim_drive_a's log without 08:27:30-08:27:33, after the
+// alignment): no crash, the gap warned and counted in summary.json, the states across it tied by
+// the motion model and an attitude random walk, the run goes on, its fixed epochs still right.
+TEST(WindowSmoother, ImuGapIsBridgedByTheMotionModelAndTheRunGoesOn) {
+  SLIPGUARD_REQUIRE_SHARED(dir, "sim_drive_a");
+  const std::string scratch = testSubfolder("imu_gap");
+  {
+    std::ifstream in(dir + "/imu.csv");
+    std::ofstream out(scratch + "/imu.csv");
+    const double start = 1403252850.0;  // gpst s: 150 s into the drive
+    for (std::string line; std::getline(in, line);) {
+      const bool sample = !line.empty() && std::isdigit(static_cast<unsigned char>(line[0]));
+      if (sample && std::stod(line.substr(0, line.find(','))) >= start && std::stod(line.substr(0, line.find(','))) < start + 3)
+        continue;
+      out << line << "\n";
+    }
+  }
+  writeFile(scratch + "/solve.yaml", simYaml(dir) + "imu: " + scratch + "/imu.csv\ncluster: " + dir +
+                                         "/cluster.yaml\nmode: window\noutput_dir: " + scratch + "/out\n");
+  const io::SolveConfig config = io::readSolveConfig(scratch + "/solve.yaml");
+  WarningLog warnings;
+  warnings.setSink(nullptr);
+  graph::runSolve(config, warnings);
+  EXPECT_EQ(warnings.count(graph::kWarnImuGap), 5u);  // the fused IMU's, and the fusion's per IMU
+  const std::string summary = summaryOf(config);
+  EXPECT_EQ(summaryNumber(summary, "imu_gaps"), 1.0);
+  EXPECT_EQ(summaryNumber(summary, "imu_gap_states"), 5.0);  // 08:27:30-34: intervals touching the gap
+  const auto head = scoreAgainstTruth(solutionOf(config), io::readTruthCsv(dir + "/truth.csv"));
+  print("sim_drive_a window head (cluster, 3 s IMU gap)", head);
+  EXPECT_EQ(head.epochs, 358u);
+  EXPECT_GE(head.fixRate, 0.99);  // measured 99.7 % (1 float epoch after the gap; 100 % without it)
+  EXPECT_EQ(head.wrongFixRate, 0.0);
+  EXPECT_LT(head.horizontalRms, 0.0042);  // measured 3.7 mm, as without the gap
 }
 
 // An IMU log of another stretch of time: sim_drive_a's starts at 08:25:00, the last of nagoya's

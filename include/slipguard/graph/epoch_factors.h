@@ -33,7 +33,7 @@ struct NavState {
   double bias[6] = {0, 0, 0, 0, 0, 0};
 };
 
-enum class FactorKind { Code, Carrier, Doppler, Motion, Imu, BiasWalk, StatePrior, AmbiguityPrior, AmbiguityHold };
+enum class FactorKind { Code, Carrier, Doppler, Motion, Imu, BiasWalk, AttitudeWalk, StatePrior, AmbiguityPrior, AmbiguityHold };
 const char* toString(FactorKind kind);
 
 struct FactorRecord {
@@ -119,6 +119,12 @@ std::vector<FactorRecord> addInitialStatePriors(ceres::Problem& problem, NavStat
 /// The weak prior on an arc's SD ambiguity, centred at its current value: it pins each system's
 /// and signal's common shift, which no double difference sees (graph/session_problem.h).
 FactorRecord addAmbiguityPrior(ceres::Problem& problem, AmbiguityArc& arc, double sigmaCycles);
+
+/// Across a gap of the IMU log (no preintegration): the white-noise-acceleration factor on
+/// position and velocity, the attitude random walk (density attitudeQ, rad^2/s) and the bias
+/// random walk between IMU states a and b (records: epoch k).
+std::vector<FactorRecord> addImuGapFactors(ceres::Problem& problem, const ImuSession& imu, NavState& a, NavState& b, int k,
+                                           double motionQHorizontal, double motionQVertical, double attitudeQ);
 
 /// The white-noise-acceleration factor between GNSS-only states a and b (record epoch k = b's).
 FactorRecord addMotionFactor(ceres::Problem& problem, NavState& a, NavState& b, int k, double qHorizontal,

@@ -10,8 +10,10 @@
 // Span: the solve covers the GNSS epochs inside the fused IMU's span. An IMU log that starts
 // late or stops early is not an error: the epochs outside are dropped with a counted warning
 // (kWarnOutsideImuSpan), and a log that overlaps no GNSS epoch is an error. A gap inside the log
-// longer than maxBridgedGapS (no usable IMU at all) is an error naming the time: the
-// preintegration would bridge it with a straight line. The span is the fused samples' plus one
+// longer than maxBridgedGapS (no usable IMU at all) is an error naming the time (the
+// preintegration would bridge it with a straight line), or, with keepGaps (the sliding window,
+// which ties the states across it by a motion model instead), a counted warning (kWarnImuGap)
+// and an entry of `gaps`. The span is the fused samples' plus one
 // sample interval at each end (the end samples held), so an IMU log that starts with the GNSS
 // does cover its first epoch.
 #include "slipguard/core/time.h"
@@ -29,6 +31,7 @@
 namespace slipguard::graph {
 
 inline constexpr const char* kWarnOutsideImuSpan = "gnss_epoch_outside_imu_span";
+inline constexpr const char* kWarnImuGap = "imu_gap";
 
 struct ImuSession {
   std::vector<ins::InertialSample> samples;  // the virtual IMU, body (board) frame, SI, time ordered
@@ -44,17 +47,23 @@ struct ImuSession {
 
   GpsTime first() const { return samples.front().t; }
   GpsTime last() const { return samples.back().t; }
+  std::vector<std::pair<GpsTime, GpsTime>> gaps;  // (last sample before, first after), with keepGaps
+
   /// The sample nearest to t (for the body rate of the lever-arm velocity).
   const ins::InertialSample& nearest(const GpsTime& t) const;
+  /// No gap lies between a and b (a < b): the preintegration from a to b measures the motion.
+  bool covers(const GpsTime& a, const GpsTime& b) const;
 };
 
 struct ImuSessionOptions {
   double maxBridgedGapS = 0.5;
+  bool keepGaps = false;  // a longer gap: a warning and an entry of ImuSession::gaps, not an error
 };
 
 /// Reads config.imu with config.cluster, fuses config.imuSelect (all when empty). Throws
 /// slipguard::Error (naming the file) for an id the cluster does not describe or the log does
-/// not contain, a log without samples, a missing noise model source, a gap inside the log.
+/// not contain, a log without samples, a missing noise model source, a gap inside the log
+/// (unless options.keepGaps).
 ImuSession readImuSession(const io::SolveConfig& config, WarningLog& warnings, const io::ProgressFn& progress = {},
                           const ImuSessionOptions& options = {});
 

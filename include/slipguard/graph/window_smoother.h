@@ -74,6 +74,10 @@ struct WindowOptions {
   // the bias random walk, each new state is the IMU's prediction from the one before, and the
   // first starts at this attitude (body -> ECEF) and bias, with the batch's weak priors on them.
   Eigen::Quaterniond initialAttitude = Eigen::Quaterniond::Identity();
+  // Across a gap of the IMU log (ImuSession::gaps): the motion model's white-noise acceleration
+  // (smoother.problem.motionQ*) on position and velocity and an attitude random walk of this
+  // density (rad^2/s: 0.45 rad over 2 s, a turn the vehicle may make) tie the states instead.
+  double imuGapAttitudeQ = 0.1;
   ins::ImuBias initialBias = ins::ImuBias::Zero();
 };
 
@@ -88,7 +92,8 @@ struct WindowSlip {
 struct WindowStatistics {
   std::size_t epochs = 0, marginalized = 0, arcs = 0, holds = 0, holdsTakenBack = 0;
   std::size_t solves = 0, solverIterations = 0;
-  std::size_t ceresSolves = 0;  // solves handed from Gauss-Newton to Ceres' Levenberg-Marquardt
+  std::size_t ceresSolves = 0;
+  std::size_t imuGapStates = 0;  // states tied to the one before across an IMU gap (no IMU factor)  // solves handed from Gauss-Newton to Ceres' Levenberg-Marquardt
   std::size_t fixingAttempts = 0, fixingValidated = 0, solvesNotConverged = 0, covarianceFailures = 0;
   std::size_t outliersDownWeighted = 0;
   int maxPriorRows = 0;
