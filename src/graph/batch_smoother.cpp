@@ -13,7 +13,7 @@ SolverStage runStage(SessionProblem& problem, const std::string& name, int maxIt
   SolverStage stage;
   stage.name = name;
   stage.iterations = static_cast<int>(s.iterations.size());
-  stage.converged = s.termination_type == ceres::CONVERGENCE;
+  stage.converged = s.termination_type == ceres::CONVERGENCE || s.termination_type == ceres::USER_SUCCESS;  // settled
   stage.initialCost = s.initial_cost;
   stage.finalCost = s.final_cost;
   stage.seconds = s.total_time_in_seconds;

@@ -4,6 +4,7 @@
 #include "factors/dd_ambiguity_hold_factor.h"
 #include "slipguard/core/error.h"
 #include "slipguard/core/statistics.h"
+#include "settled_callback.h"
 
 #include <map>
 #include <tuple>
@@ -262,6 +263,8 @@ ceres::Solver::Summary SessionProblem::solve(int maxIterations, const io::Progre
   ceres::Solver::Options o = solverOptions(maxIterations);
   IterationProgress callback(progress, stage, maxIterations);
   if (progress) o.callbacks.push_back(&callback);
+  SettledCallback settled(options_.settledCostChange);
+  o.callbacks.push_back(&settled);
   ceres::Solver::Summary summary;
   ceres::Solve(o, problem_.get(), &summary);
   return summary;

@@ -3,9 +3,8 @@
 #include "factors/antenna_lever_arm.h"
 #include "slipguard/core/earth.h"
 #include "slipguard/core/error.h"
+#include "settled_callback.h"
 #include "window_smoother_parts.h"
-
-#include <Eigen/SparseCore>
 
 #include <algorithm>
 #include <chrono>
@@ -217,25 +216,6 @@ Eigen::Vector3d WindowSmoother::bodyRateOf(const Slot& slot) const {
 
 namespace {
 
-// Ends a per-epoch Ceres solve once a step changes the cost by at most `tolerance`: a successful
-// step that small (settled), or a rejected one whose increase is within the cost's rounding.
-class SettledCallback : public ceres::IterationCallback {
- public:
-  explicit SettledCallback(double tolerance) : tolerance_(tolerance) {}
-  ceres::CallbackReturnType operator()(const ceres::IterationSummary& it) override {
-    if (it.iteration > 0 && std::abs(it.cost_change) <= tolerance_) {
-      settled_ = true;
-      return ceres::SOLVER_TERMINATE_SUCCESSFULLY;
-    }
-    return ceres::SOLVER_CONTINUE;
-  }
-  bool settled() const { return settled_; }
-
- private:
-  double tolerance_;
-  bool settled_ = false;
-};
-
 std::vector<std::vector<double>> valuesOf(const ceres::Problem& problem, const BlockLayout& layout) {
   std::vector<std::vector<double>> values;
   for (double* b : layout.blocks) values.emplace_back(b, b + problem.ParameterBlockSize(b));
@@ -269,7 +249,7 @@ BlockLayout WindowSmoother::layout() const {
 // (the prediction, the last solution), where Levenberg-Marquardt with the window's wide trust
 // region takes the same steps; a step that raises the cost, or normal equations that are not
 // positive definite, hand the epoch to Ceres' Levenberg-Marquardt (solveWithCeres). The solve
-// ends with a step that lowers the cost by at most settledCostChange (predicted from the normal
+// ends with a step that lowers the cost by at most settledCostChange (SessionProblemOptions; predicted from the normal
 // equations: 1/2 g^T H^-1 g) and keeps that linearisation for linearize(): the covariance of the
 // point before that last step, which is within 0.1 sigma of it.
 void WindowSmoother::solve() {
@@ -278,7 +258,7 @@ void WindowSmoother::solve() {
   solved_.reset();
   const BlockLayout blocks = layout();
   const NormalEquationsBuilder builder(*problem_, blocks);
-  const double tolerance = options_.settledCostChange;
+  const double tolerance = options_.smoother.problem.settledCostChange;
   std::vector<std::vector<double>> before;  // the values before the last step
   double costBefore = 0.0;
   for (int iteration = 0; iteration < options_.maxIterations; ++iteration) {
@@ -328,7 +308,7 @@ void WindowSmoother::solveWithCeres() {
   o.parameter_tolerance = 1e-12;
   o.function_tolerance = 1e-8;
   o.logging_type = ceres::SILENT;
-  SettledCallback settled(options_.settledCostChange);
+  SettledCallback settled(options_.smoother.problem.settledCostChange);
   o.callbacks.push_back(&settled);
   ceres::Solver::Summary summary;
   ceres::Solve(o, problem_.get(), &summary);

@@ -53,7 +53,10 @@ TEST(WindowSmoother, WindowLongerThanTheSessionEqualsTheBatchFloatSolution) {
   warnings.setSink(nullptr);
   graph::Session session = graph::readSession(config, warnings);
   session.epochs.resize(40);
-  const graph::SmootherOptions smoother = graph::smootherOptions(config, session.interval);
+  graph::SmootherOptions smoother = graph::smootherOptions(config, session.interval);
+  // Both to convergence (not the 0.1 sigma steps a solve normally stops at): the window's
+  // finish() solves its last window so.
+  smoother.problem.settledCostChange = 1e-9;
 
   graph::SessionProblem batch(session, smoother.problem);
   batch.setRobust(false);

@@ -48,6 +48,8 @@ struct SessionProblemOptions {
   // point (the first-order correction is then no longer good to a small fraction of a sigma).
   double repreintegrateGyroBias = 2e-4;  // rad/s
   double repreintegrateAccelBias = 0.02; // m/s^2
+  // A solve stops at a step that changes the cost by at most this (src/graph/settled_callback.h).
+  double settledCostChange = 0.005;
 };
 
 class SessionProblem {

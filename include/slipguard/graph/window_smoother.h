@@ -56,11 +56,6 @@ struct WindowOptions {
   // budget ran out while an IMU window's attitude settled (sim_drive_a with the cluster: 96.1 %
   // fixed with it, 99.2 % with this).
   double initialTrustRegionRadius = 1e8;
-  // A per-epoch solve stops at the first step that lowers the cost (1/2 chi^2) by at most this:
-  // a Gauss-Newton step of 0.1 sigma along its direction, the next one ~1e-5 (measured on
-  // sim_drive_a). Ceres' relative tolerances alone went on with rejected steps at the cost's
-  // rounding noise (~1e-5): 4-10 iterations per epoch instead of 2-3.
-  double settledCostChange = 0.005;
   double maxSolverSeconds = 0.0;      // per solve (Ceres' wall-clock limit; 0: none, so results do
                                       // not depend on the machine's speed: the iterations bound it)
   bool slipRepair = true;
