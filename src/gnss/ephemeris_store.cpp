@@ -26,6 +26,29 @@ void EphemerisStore::add(const GlonassEphemeris& eph) {
   list.push_back(eph);
 }
 
+std::optional<GpsTime> EphemerisStore::transmissionTimeOf(const KeplerEphemeris& eph) {
+  if (!(eph.transmissionTime >= 0.0 && eph.transmissionTime < 604800.0)) return std::nullopt;
+  double offset = eph.transmissionTime - eph.toeSeconds;  // both in the system's seconds of week
+  if (offset > 302400.0) offset -= 604800.0;
+  if (offset < -302400.0) offset += 604800.0;
+  return eph.toe + offset;
+}
+
+bool EphemerisStore::received(const KeplerEphemeris& eph) const {
+  if (!receivedBy_) return true;
+  const auto sent = transmissionTimeOf(eph);
+  return !sent || *sent - *receivedBy_ <= 0.0;  // unknown: cannot be gated
+}
+
+bool EphemerisStore::awaitingEphemeris(const SatId& sat, const GpsTime& t, GalileoNavType galileoType) const {
+  if (!receivedBy_ || selectKepler(sat, t, galileoType)) return false;
+  const auto it = kepler_.find(sat);
+  if (it == kepler_.end()) return false;
+  for (const auto& e : it->second)
+    if (e.healthy() && std::fabs(t - e.toe) <= e.validityHalfWidth() && !received(e)) return true;
+  return false;
+}
+
 const KeplerEphemeris* EphemerisStore::selectKepler(const SatId& sat, const GpsTime& t,
                                                     GalileoNavType galileoType) const {
   const auto it = kepler_.find(sat);
@@ -35,7 +58,7 @@ const KeplerEphemeris* EphemerisStore::selectKepler(const SatId& sat, const GpsT
   double bestAge = std::numeric_limits<double>::infinity(), fallbackAge = bestAge;
   for (const auto& e : it->second) {
     const double age = std::fabs(t - e.toe);
-    if (age > e.validityHalfWidth() || !e.healthy()) continue;
+    if (age > e.validityHalfWidth() || !e.healthy() || !received(e)) continue;
     const bool preferred = sat.system != GnssSystem::Galileo || e.galileoNav == galileoType;
     if (preferred && age < bestAge) best = &e, bestAge = age;
     if (!preferred && age < fallbackAge) fallback = &e, fallbackAge = age;

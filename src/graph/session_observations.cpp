@@ -210,8 +210,8 @@ struct SessionReader::State {
   bool anyEphemeris = false, anyCommonSatellite = false;
 };
 
-SessionReader::SessionReader(const io::SolveConfig& config, WarningLog& warnings, bool continueWithoutBase)
-    : config_(config), continueWithoutBase_(continueWithoutBase), warnings_(warnings) {
+SessionReader::SessionReader(const io::SolveConfig& config, WarningLog& warnings, const SessionReaderOptions& options)
+    : config_(config), options_(options), warnings_(warnings) {
   auto state = std::make_unique<State>(config, warnings);
   State& s = *state;
   if (s.store.keplerCount() == 0)
@@ -275,6 +275,7 @@ bool SessionReader::next(SessionEpoch& out) {
     SessionEpoch epoch;
     epoch.time = r.time;
     epoch.baseAgeSeconds = r.time - b.time;
+    if (options_.realTimeEphemerides) s.store.setReceivedBy(r.time);
     s.lastBaseTime = b.time;
     if (s.previousTime) s.shortestStep = std::min(s.shortestStep, r.time - *s.previousTime);
     s.previousTime = r.time;
@@ -300,6 +301,11 @@ bool SessionReader::next(SessionEpoch& out) {
       if (session.bands.count(sat.sat.systemChar()) == 0) continue;
       const auto roverState = stateAtTransmit(s.store, sat, r.time);
       if (roverState) s.anyEphemeris = true;
+      if (!roverState && options_.realTimeEphemerides && s.store.awaitingEphemeris(sat.sat, r.time)) {
+        ++session.awaitingEphemeris;
+        warnings_.warn(kWarnAwaitingEphemeris, sat.sat.toString() + " at " + r.time.toString(1) +
+                                                   ": its ephemeris is broadcast later; not used until then");
+      }
       if (!atBase || !roverState) continue;
       const auto baseState = stateAtTransmit(s.store, *atBase, b.time);
       if (!baseState) continue;
@@ -339,7 +345,7 @@ bool SessionReader::next(SessionEpoch& out) {
     out = std::move(epoch);
     return true;
   }
-  if (!continueWithoutBase_ || !s.pairs->baseEnded() || !s.lastBaseTime) return false;
+  if (!options_.continueWithoutBase || !s.pairs->baseEnded() || !s.lastBaseTime) return false;
   // The base ended: the rover's epochs go on alone (SPP; the smoother flags them).
   if (!s.pairs->takeUnpairedRover(r) && !s.rover.next(r)) return false;
   if (session_.roverOnlyEpochs == 0)
@@ -349,6 +355,7 @@ bool SessionReader::next(SessionEpoch& out) {
   epoch.time = r.time;
   epoch.roverOnly = true;
   epoch.baseAgeSeconds = r.time - *s.lastBaseTime;
+  if (options_.realTimeEphemerides) s.store.setReceivedBy(r.time);
   const gnss::SppSolution fix = s.spp->solve(r, s.lastPosition);
   epoch.sppValid = fix.valid;
   epoch.sppSatellites = fix.satellitesUsed;

@@ -98,7 +98,10 @@ SolveRunReport runWindowSolve(const io::SolveConfig& config, WarningLog& warning
   mallopt(M_TRIM_THRESHOLD, 256 << 20);
   mallopt(M_MMAP_THRESHOLD, 64 << 20);
   mallopt(M_TOP_PAD, 16 << 20);
-  SessionReader reader(config, warnings, true);  // a base that stops: the rover goes on
+  SessionReaderOptions readerOptions;
+  readerOptions.continueWithoutBase = true;  // a base that stops: the rover goes on
+  readerOptions.realTimeEphemerides = true;  // each epoch with the ephemerides broadcast by then
+  SessionReader reader(config, warnings, readerOptions);
   std::optional<ImuSession> imu;
   if (!config.imu.empty()) {
     ImuSessionOptions imuOptions;
@@ -297,6 +300,7 @@ SolveRunReport runWindowSolve(const io::SolveConfig& config, WarningLog& warning
       .add("imu_bridged_epochs", head.bridged)
       .add("single_epochs_after_base_ended", single)
       .add("rover_only_epochs", session.roverOnlyEpochs)
+      .add("satellite_epochs_awaiting_ephemeris", session.awaitingEphemeris)
       .add("fix_rate", rate(head, head.fixed))
       .add("lagged", io::JsonObject()
                          .add("fixed_epochs", lagged.fixed)

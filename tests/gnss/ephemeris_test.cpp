@@ -107,6 +107,50 @@ TEST(EphemerisSelection, GlonassWithinThirtyMinutes) {
   EXPECT_EQ(bad.selectGlonass(g.sat, kT0), nullptr);
 }
 
+TEST(EphemerisSelection, RealTimeUsesOnlyWhatHasBeenBroadcast) {
+  // toe 0 broadcast 2 h before, toe +2 h broadcast 60 s before its toe (as the simulator writes).
+  EphemerisStore store;
+  KeplerEphemeris early = ephemeris("G05", 0.0, 1), late = ephemeris("G05", 7200.0, 2);
+  early.transmissionTime = early.toeSeconds - 7200.0;
+  late.transmissionTime = late.toeSeconds - 60.0;
+  store.add(early);
+  store.add(late);
+  const SatId g05 = SatId::parse("G05");
+  const GpsTime t = kT0 + 5000.0;  // nearer the later toe
+  EXPECT_EQ(store.selectKepler(g05, t)->iode, 2);  // post-processing: every record from the start
+  EXPECT_EQ(*EphemerisStore::transmissionTimeOf(late), kT0 + 7140.0);
+  store.setReceivedBy(t);
+  EXPECT_EQ(store.selectKepler(g05, t)->iode, 1);  // in real time the later one is not out yet
+  EXPECT_FALSE(store.awaitingEphemeris(g05, t));
+  store.setReceivedBy(kT0 + 7140.0);
+  EXPECT_EQ(store.selectKepler(g05, kT0 + 7140.0)->iode, 2);  // from its transmission on
+  // A satellite whose only record is the later one (nagoya_static's C09): it waits for it.
+  KeplerEphemeris only = late;
+  only.sat = SatId::parse("G09");
+  store.add(only);
+  store.setReceivedBy(kT0 + 1000.0);
+  EXPECT_EQ(store.selectKepler(only.sat, kT0 + 1000.0), nullptr);
+  EXPECT_TRUE(store.awaitingEphemeris(only.sat, kT0 + 1000.0));
+  EXPECT_FALSE(store.awaitingEphemeris(SatId::parse("G07"), kT0 + 1000.0));  // no record at all: not waiting
+  store.setReceivedBy(std::nullopt);
+  EXPECT_EQ(store.selectKepler(only.sat, kT0 + 1000.0)->iode, 2);
+  EXPECT_FALSE(store.awaitingEphemeris(only.sat, kT0 + 1000.0));
+}
+
+TEST(EphemerisSelection, TransmissionTimeAcrossTheWeekAndUnknown) {
+  KeplerEphemeris e = ephemeris("E11", 0.0);
+  e.toe = GpsTime::fromWeekSow(2320, 600.0);  // just after the week starts
+  e.toeSeconds = 600.0;
+  e.transmissionTime = 604500.0;  // broadcast in the week before, 15 min earlier
+  EXPECT_EQ(*EphemerisStore::transmissionTimeOf(e), GpsTime::fromWeekSow(2319, 604500.0));
+  e.transmissionTime = 0.9999e9;  // RINEX's unknown: never gated
+  EXPECT_FALSE(EphemerisStore::transmissionTimeOf(e).has_value());
+  EphemerisStore store;
+  store.add(e);
+  store.setReceivedBy(GpsTime::fromWeekSow(2319, 0.0));
+  EXPECT_NE(store.selectKepler(e.sat, e.toe), nullptr);
+}
+
 TEST(EphemerisSelection, ToeSpanCoversEveryRecord) {
   EphemerisStore store;
   EXPECT_FALSE(store.toeSpan());

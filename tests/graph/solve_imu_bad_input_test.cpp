@@ -15,6 +15,8 @@
 #include <fstream>
 #include <regex>
 
+#include <unistd.h>
+
 namespace slipguard::test {
 namespace {
 
@@ -22,7 +24,11 @@ namespace {
 class SolveImuBadInput : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    dir_ = (std::filesystem::temp_directory_path() / "slipguard_tests" / "SolveImuBadInput").string();
+    // One folder per process: ctest -j runs each test of the suite in its own process, and a
+    // shared folder was removed by one while another simulated into it.
+    dir_ = (std::filesystem::temp_directory_path() / "slipguard_tests" /
+            ("SolveImuBadInput." + std::to_string(::getpid())))
+               .string();
     std::filesystem::remove_all(dir_);
     std::filesystem::create_directories(dir_);
     std::ifstream in(std::string(SLIPGUARD_SOURCE_DIR) + "/data/sim_drive.yaml");
@@ -32,6 +38,8 @@ class SolveImuBadInput : public ::testing::Test {
     std::ifstream log(dir_ + "/imu.csv");
     for (std::string line; std::getline(log, line);) lines_.push_back(line);
   }
+
+  static void TearDownTestSuite() { std::filesystem::remove_all(dir_); }
 
   static std::string yaml(const std::string& imu, const std::string& cluster, const std::string& extra = "") {
     return "rover: " + dir_ + "/rover.obs\nbase: " + dir_ + "/base.obs\nnav: [" + dir_ +

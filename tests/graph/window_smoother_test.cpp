@@ -96,6 +96,10 @@ TEST(WindowSmoother, NagoyaHeadSolutionBesideBatchAndRtklibForward) {
   EXPECT_LT(head.verticalRms, 0.0023);    // measured 1.9 mm (batch 1.83)
   EXPECT_GE(lagged.fixRate, head.fixRate);
   EXPECT_EQ(head.wrongFixRate, 0.0);
+  // In real time only what was broadcast by each epoch: the nav file's one C09 record went out at
+  // 08:26:02 GPST (116748 s BDT), after the last epoch (08:25:00): C09 waits all 301 epochs (the
+  // batch uses it).
+  EXPECT_EQ(summaryNumber(summaryOf(config), "satellite_epochs_awaiting_ephemeris"), 301.0);
   const auto batch = scoreAgainstPoint(solutionOf(solveYaml(nagoyaYaml(dir), "batch")), kNagoyaRover);
   EXPECT_GE(head.fixRate, batch.fixRate - 0.03);
   if (haveRnx2rtkp()) {
@@ -129,6 +133,9 @@ TEST(WindowSmoother, SimDriveSlipsRepairedInsideTheWindow) {
   EXPECT_EQ(slips.falseAlarms, 0u);
   // Every repair within 2 epochs of its slip (the window's repair latency).
   const std::string summary = summaryOf(config);
+  // The drive starts at 08:25:00, C09's ephemeris is broadcast at 08:26:02: it waits 62 epochs,
+  // then is used (the other late records are newer toes of satellites already in use).
+  EXPECT_EQ(summaryNumber(summary, "satellite_epochs_awaiting_ephemeris"), 62.0);
   const auto number = [&](const std::string& key) { return summaryNumber(summary, key); };
   EXPECT_EQ(number("repaired"), number("repaired_within_2_epochs"));
   EXPECT_LE(number("repair_latency_epochs_max"), 2.0);

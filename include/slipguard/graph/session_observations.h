@@ -93,6 +93,7 @@ struct Session {
   std::map<char, std::vector<char>> bands;  // system -> bands used, in priority order
   std::size_t roverEpochs = 0, baseEpochs = 0, pairedEpochs = 0, epochsWithoutDd = 0, sppFailures = 0;
   std::size_t roverOnlyEpochs = 0;  // delivered after the base ended (continueWithoutBase)
+  std::size_t awaitingEphemeris = 0;  // satellite-epochs left out: ephemeris not yet broadcast (realTimeEphemerides)
   std::map<std::string, std::size_t> preScreenFlags;  // carriers flagged, by detector
 };
 
@@ -104,12 +105,22 @@ std::vector<char> bandPriority(char system);
 /// files are read incrementally, so memory does not grow with the session; the navigation
 /// files are read whole at construction (a day of broadcast ephemerides is small).
 /// The constructor throws slipguard::Error for the header-level problems readSession names.
+inline constexpr const char* kWarnAwaitingEphemeris = "ephemeris_not_yet_broadcast";
+
+struct SessionReaderOptions {
+  /// When the base file ends before the rover's, go on with the rover's epochs (roverOnly, their
+  /// SPP; baseAgeSeconds from the last base epoch) with a warning, as a real-time receiver whose
+  /// corrections stopped; else the session ends with the base.
+  bool continueWithoutBase = false;
+  /// Each epoch uses only the ephemerides broadcast by its time (EphemerisStore::setReceivedBy),
+  /// as a real-time receiver: a satellite waits for its first one (counted warning
+  /// kWarnAwaitingEphemeris), a newer toe is taken when it is broadcast, not before.
+  bool realTimeEphemerides = false;
+};
+
 class SessionReader {
  public:
-  /// `continueWithoutBase`: when the base file ends before the rover's, go on with the rover's
-  /// epochs (roverOnly, their SPP; baseAgeSeconds from the last base epoch) with a warning, as a
-  /// real-time receiver whose corrections stopped; else the session ends with the base.
-  SessionReader(const io::SolveConfig& config, WarningLog& warnings, bool continueWithoutBase = false);
+  SessionReader(const io::SolveConfig& config, WarningLog& warnings, const SessionReaderOptions& options = {});
   ~SessionReader();
   SessionReader(const SessionReader&) = delete;
   SessionReader& operator=(const SessionReader&) = delete;
@@ -126,7 +137,7 @@ class SessionReader {
  private:
   struct State;
   io::SolveConfig config_;
-  bool continueWithoutBase_ = false;
+  SessionReaderOptions options_;
   WarningLog& warnings_;
   Session session_;
   std::unique_ptr<State> state_;
