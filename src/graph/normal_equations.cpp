@@ -41,6 +41,28 @@ NormalEquationsBuilder::NormalEquationsBuilder(const ceres::Problem& problem, co
   }
 }
 
+// H += j^T j and g += j^T r for a residual block of one row (j: its row, block by block).
+void NormalEquationsBuilder::addRankOne(NormalEquations& ne, const Term& t, const std::vector<double*>& rows,
+                                        double residual) {
+  double* H = ne.H.data();
+  const Eigen::Index ld = ne.H.rows();
+  for (std::size_t a = 0; a < t.at.size(); ++a) {
+    if (t.at[a] < 0) continue;
+    const double* ja = rows[a];
+    for (Eigen::Index i = 0; i < t.width[a]; ++i) ne.g[t.at[a] + i] += ja[i] * residual;
+    for (std::size_t b = a; b < t.at.size(); ++b) {  // the upper triangle: row block <= column block
+      if (t.at[b] < 0) continue;
+      const bool aFirst = t.at[a] <= t.at[b];
+      const std::size_t lo = aFirst ? a : b, hi = aFirst ? b : a;
+      const double *jlo = rows[lo], *jhi = rows[hi];
+      for (Eigen::Index c = 0; c < t.width[hi]; ++c) {
+        double* column = H + (t.at[hi] + c) * ld + t.at[lo];
+        for (Eigen::Index r = 0; r < t.width[lo]; ++r) column[r] += jlo[r] * jhi[c];
+      }
+    }
+  }
+}
+
 NormalEquations NormalEquationsBuilder::build() const {
   using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
   NormalEquations ne;
@@ -67,6 +89,10 @@ NormalEquations NormalEquationsBuilder::build() const {
     if (!problem_.EvaluateResidualBlock(t.id, true, &cost, scratch.data(), pointers.data()))
       throw Error("normal equations: a residual block could not be evaluated at the current values");
     ne.cost += cost;
+    if (t.residuals == 1) {  // the DD factors (most blocks): rank-one updates by hand
+      addRankOne(ne, t, pointers, scratch[0]);
+      continue;
+    }
     const Eigen::Map<const Eigen::VectorXd> residuals(scratch.data(), t.residuals);
     // The upper triangle only (mirrored at the end); lazyProduct: these are 1-15 rows, where
     // Eigen's general product costs more in set-up than in arithmetic.

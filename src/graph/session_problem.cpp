@@ -263,7 +263,7 @@ ceres::Solver::Summary SessionProblem::solve(int maxIterations, const io::Progre
   ceres::Solver::Options o = solverOptions(maxIterations);
   IterationProgress callback(progress, stage, maxIterations);
   if (progress) o.callbacks.push_back(&callback);
-  SettledCallback settled(options_.settledCostChange);
+  SettledCallback settled(options_.settledCostChange, o.initial_trust_region_radius);
   o.callbacks.push_back(&settled);
   ceres::Solver::Summary summary;
   ceres::Solve(o, problem_.get(), &summary);

@@ -308,7 +308,7 @@ void WindowSmoother::solveWithCeres() {
   o.parameter_tolerance = 1e-12;
   o.function_tolerance = 1e-8;
   o.logging_type = ceres::SILENT;
-  SettledCallback settled(options_.smoother.problem.settledCostChange);
+  SettledCallback settled(options_.smoother.problem.settledCostChange, o.initial_trust_region_radius);
   o.callbacks.push_back(&settled);
   ceres::Solver::Summary summary;
   ceres::Solve(o, problem_.get(), &summary);

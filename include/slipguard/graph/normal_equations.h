@@ -51,6 +51,8 @@ class NormalEquationsBuilder {
     int residuals = 0;
     std::vector<Eigen::Index> at, width;  // per parameter block of the residual; at < 0: constant
   };
+  static void addRankOne(NormalEquations& ne, const Term& t, const std::vector<double*>& rows, double residual);
+
   const ceres::Problem& problem_;
   Eigen::Index size_ = 0;
   std::vector<Term> terms_;
