@@ -62,28 +62,67 @@ TEST(SolveSharedData, NagoyaStaticGpsL1Only) {
 }
 
 // geonet_0759_3040: GPS L1/L2, 30 s, 3.3 km. Truth: the rover antenna position of SOURCE.txt's
-// scoring note. The last epochs see five satellites low in one part of the sky: ambiguities
-// fixed, but 12-20 cm vertical sigma, so they are float (max_fixed_sigma_m) - and RTKLIB gives
-// no solution at all for its last five.
+// scoring note.
+std::string geonetYaml(const std::string& dir) {
+  return "rover: " + dir + "/07590920.05o\nbase: " + dir + "/30400920.05o\nnav: [" + dir +
+         "/07590920.05n]\nbase_position_ecef: [-3978242.4348, 3382841.1715, 3649902.7667]\nsystems: [G]\n";
+}
+
+const Eigen::Vector3d kGeonetRoverTruth(-3976219.6636, 3382372.5411, 3652513.0541);
+
+struct FixedEpochs {
+  std::size_t fixed = 0;
+  double worstFixedError = 0;  // m, 3D vs truth
+};
+
+FixedEpochs fixedEpochsOf(const std::vector<io::PosRecord>& solution, const Eigen::Vector3d& truth) {
+  FixedEpochs f;
+  for (const auto& r : solution)
+    if (r.quality == 1) f.worstFixedError = std::max(f.worstFixedError, (r.ecef - truth).norm()), ++f.fixed;
+  return f;
+}
+
+// Processed as kinematic, the last six epochs (00:57:00-00:59:30) are float, and rightly: G19 sets
+// through the 15 deg mask after 00:56:30 and leaves G07 G11 G20 G24 G28, which lie almost on a
+// cone (VDOP ~31, NDOP ~12). Every ambiguity there is fixed and held (5 satellites, more than
+// min_fixed_per_epoch), but the fixed carriers still leave a 3D sigma of 0.15-0.24 m
+// (> max_fixed_sigma_m), and the positions are 45-123 mm off the truth: calling them fixed would
+// break the 3 cm bound. RTKLIB fixes 00:57:00 about 9 cm high and gives no solution after it.
 TEST(SolveSharedData, GeonetFixesAndNoFixIsOffByMoreThan3cm) {
   SLIPGUARD_REQUIRE_SHARED(dir, "geonet_0759_3040");
-  const auto config = solveYaml("rover: " + dir + "/07590920.05o\nbase: " + dir + "/30400920.05o\nnav: [" + dir +
-                                    "/07590920.05n]\nbase_position_ecef: [-3978242.4348, 3382841.1715, 3649902.7667]\n"
-                                    "systems: [G]\n",
-                                "geonet");
-  const Eigen::Vector3d truth(-3976219.6636, 3382372.5411, 3652513.0541);
+  const auto config = solveYaml(geonetYaml(dir), "geonet");
   const auto solution = solutionOf(config);
-  const auto s = scoreAgainstPoint(solution, truth);
+  const auto s = scoreAgainstPoint(solution, kGeonetRoverTruth);
   printScore("geonet", s);
-  double worstFixed = 0;
-  std::size_t fixed = 0;
-  for (const auto& r : solution)
-    if (r.quality == 1) worstFixed = std::max(worstFixed, (r.ecef - truth).norm()), ++fixed;
-  std::cout << "geonet: " << fixed << " fixed of " << solution.size() << ", worst fixed 3D error " << worstFixed * 1e3
-            << " mm\n";
+  const FixedEpochs f = fixedEpochsOf(solution, kGeonetRoverTruth);
+  std::cout << "geonet: " << f.fixed << " fixed of " << solution.size() << ", worst fixed 3D error "
+            << f.worstFixedError * 1e3 << " mm\n";
   EXPECT_EQ(solution.size(), 120u);
-  EXPECT_GE(fixed, 114u);
-  EXPECT_LT(worstFixed, 0.030);
+  EXPECT_GE(f.fixed, 114u);
+  EXPECT_LT(f.worstFixedError, 0.030);
+  for (const auto& r : solution) {
+    if (r.quality == 1) continue;
+    EXPECT_EQ(r.satellites, 5) << "a float epoch that is not one of the five-satellite tail";
+    EXPECT_GT(std::hypot(r.sdn, r.sde, r.sdu), 0.05) << "a float epoch the position sigma does not explain";
+  }
+}
+
+// The same files with what is true of them: the rover stands still (SOURCE.txt). A white-noise
+// acceleration of 1e-14 m^2/s^3 lets it wander about 1 cm in the hour, enough to carry the
+// well-determined position through the five-satellite tail: 120 of 120 fixed, worst 8.3 mm
+// (the same integers as the kinematic solve). Much stiffer (1e-18) the fixed stage stops at 3.5x
+// the cost and ~18 mm off, so this is not "as small as possible".
+TEST(SolveSharedData, GeonetAsStaticRoverFixesEveryEpochWithin1cm) {
+  SLIPGUARD_REQUIRE_SHARED(dir, "geonet_0759_3040");
+  const auto config =
+      solveYaml(geonetYaml(dir) + "motion_q_horizontal: 1.0e-14\nmotion_q_vertical: 1.0e-14\n", "geonet_static");
+  const auto solution = solutionOf(config);
+  const FixedEpochs f = fixedEpochsOf(solution, kGeonetRoverTruth);
+  std::cout << "geonet static: " << f.fixed << " fixed of " << solution.size() << ", worst fixed 3D error "
+            << f.worstFixedError * 1e3 << " mm\n";
+  EXPECT_EQ(solution.size(), 120u);
+  EXPECT_EQ(f.fixed, 120u);
+  EXPECT_LT(f.worstFixedError, 0.010);
 }
 
 // sept_3034: a moving rover, 5.3 km, mixed receivers, no truth. RTKLIB: 23 % fixed forward,
