@@ -87,11 +87,11 @@ TEST(SolveDemoDrive, SmootherWithAndWithoutImuFixesWhereRtklibDoesNot) {
     EXPECT_EQ(r->slips.falseAlarms, 0u);
   }
   EXPECT_EQ(cluster.slips.repairedExact, cluster.slips.injected);
-  // The window's head solution (each epoch as it came in): measured 288 of 289 fixed, none wrong,
-  // 2.5 / 3.3 mm, the 12 gap epochs on the IMU, every slip while tracking repaired exactly, and 66
+  // The window's head solution (each epoch as it came in): measured 289 of 289 fixed, none wrong,
+  // 2.5 / 3.1 mm, the 12 gap epochs on the IMU, every slip while tracking repaired exactly, and 66
   // of the 98 re-acquisitions (the batch 80: it holds both sides of the tunnel).
   EXPECT_EQ(window.score.epochs, 289u);
-  EXPECT_GE(window.score.fixRate, 0.99);
+  EXPECT_GE(window.score.fixRate, 0.996);  // at most one float epoch
   EXPECT_EQ(window.score.wrongFixRate, 0.0);
   EXPECT_LT(window.score.horizontalRms, 0.0030);
   EXPECT_LT(window.score.verticalRms, 0.0040);
