@@ -168,6 +168,11 @@ void WindowSmoother::detectSlips(Slot& head) {
 // A new arc of a carrier whose earlier arc is still in the window: where the jump between them is
 // determined to a fraction of a cycle and close to an integer, the slip is repaired (the two arcs
 // are held at that difference); an arc whose earlier one leaves the window undecided stays new.
+namespace {
+constexpr double kHeldVariance = 1e-4;  // cycles^2: a jump difference the holds determine (sigma 0.01;
+                                        // four holds of 1e-3 cycles give 4e-6)
+}  // namespace
+
 void WindowSmoother::decidePendingSlips(const Linearization& lin) {
   const int headIndex = window_.back()->index;
   auto jumpOf = [&](const PendingSlip& p) { return arcs_[p.arc].value - arcs_[p.previous].value; };
@@ -226,10 +231,20 @@ void WindowSmoother::decidePendingSlips(const Linearization& lin) {
     }
     if (Q.diagonal().maxCoeff() > options_.slipJointMaxSigma * options_.slipJointMaxSigma) continue;
     gnss::AmbiguityResolution r;
-    try {
-      r = gnss::resolveAmbiguities(d, Q, options_.slipValidation);
-    } catch (const Error&) {
-      continue;
+    if (Q.diagonal().maxCoeff() < kHeldVariance) {
+      // Both sides already held, each within itself (after a tunnel the new arcs are fixed a few
+      // epochs on, the old ones were before it): the differences are determined to ~2e-3 cycles
+      // and Q is singular, which LAMBDA refuses. Integers where they are that close to one.
+      if (((d.array() - d.array().round()).abs() > 0.05).any()) continue;
+      r.fixed = true;
+      r.integers = d.array().round().matrix();
+      for (Eigen::Index i = 0; i < m; ++i) r.fixedIndices.push_back(static_cast<int>(i));
+    } else {
+      try {
+        r = gnss::resolveAmbiguities(d, Q, options_.slipValidation);
+      } catch (const Error&) {
+        continue;
+      }
     }
     if (!r.fixed) continue;
     const double pivotJump = jumpOf(pivot), pivotInteger = std::round(pivotJump);

@@ -249,9 +249,9 @@ BlockLayout WindowSmoother::layout() const {
 // (the prediction, the last solution), where Levenberg-Marquardt with the window's wide trust
 // region takes the same steps; a step that raises the cost, or normal equations that are not
 // positive definite, hand the epoch to Ceres' Levenberg-Marquardt (solveWithCeres). The solve
-// ends with a step that lowers the cost by at most settledCostChange (SessionProblemOptions; predicted from the normal
-// equations: 1/2 g^T H^-1 g) and keeps that linearisation for linearize(): the covariance of the
-// point before that last step, which is within 0.1 sigma of it.
+// ends with a step that lowers the cost by at most SessionProblemOptions::settledCostChange
+// (predicted from the normal equations: 1/2 g^T H^-1 g) and keeps that linearisation for
+// linearize(): the covariance of the point before that last step, which is within 0.1 sigma.
 void WindowSmoother::solve() {
   const PhaseTimer timer(stats_.solveSeconds);
   ++stats_.solves;
@@ -335,7 +335,7 @@ bool WindowSmoother::linearize(Linearization& lin, bool allPositions) {
     }
   }
   // Position sigmas of the states written next: the head now, those that leave the window after
-  // this epoch (all at the end of the input); 3 covariance columns each.
+  // this epoch (all at the end of the input); 3 covariance columns each (6 with the attitude).
   // With the IMU it is the antenna's, p + C l: the attitude's uncertainty (small while the IMU
   // observes it, not across an IMU gap) moves it by -[C l]x dtheta (Ceres' quaternion tangent is
   // a rotation in ECEF, q <- Exp(dtheta) q).
@@ -416,9 +416,16 @@ void WindowSmoother::marginalizeOldest() {
     blocks.push_back(front.state.attitude);
     blocks.push_back(front.state.bias);
   }
+  // An ended arc whose break a pending decision still waits on stays, for pendingArcKeepSeconds
+  // after the break: across a tunnel the new arcs are fixed only a few epochs after it, when the
+  // last state before it is leaving (its information then goes into the prior with the state).
+  std::set<int> awaited;
+  const GpsTime& head = window_.back()->epoch.time;
+  for (const auto& p : pending_)
+    if (head - slips_[p.slip].decision.time <= options_.pendingArcKeepSeconds) awaited.insert(p.previous);
   std::vector<int> arcsOut;
   for (const int id : activeArcs_)
-    if (arcs_[id].lastEpoch <= front.index) {
+    if (arcs_[id].lastEpoch <= front.index && !awaited.count(id)) {
       blocks.push_back(&arcs_[id].value);
       arcsOut.push_back(id);
     }

@@ -243,6 +243,9 @@ TEST(WindowSmoother, SimDriveWithTheImuClusterBesideBatch) {
             << " exact; after the 8 s tunnel: " << slips.byOutage[io::outageClass(10.0)].repairedExact << " of "
             << slips.byOutage[io::outageClass(10.0)].reacquired << "\n";
   EXPECT_EQ(after2s.repairedExact, 52u);  // measured 52 of 52 (batch 52 of 52)
+  // After the 8 s tunnel both sides get held (the new arcs a few epochs on, the old ones kept
+  // meanwhile): the jumps' differences are then known to 2e-3 cycles. Measured 54 of 54 (batch 54).
+  EXPECT_EQ(slips.byOutage[io::outageClass(10.0)].repairedExact, 54u);
   const auto batch = scoreAgainstTruth(solutionOf(solveYaml(simYaml(dir) + imu, "batch")), truth);
   print("sim_drive_a batch (cluster)", batch);
   EXPECT_GE(head.fixRate, batch.fixRate - 0.02);

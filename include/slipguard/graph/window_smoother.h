@@ -63,6 +63,7 @@ struct WindowOptions {
   double slipThresholdSigma = 6.0;    // |normalised carrier residual| of a slipped carrier
   double slipRepairMaxSigma = 0.1;    // cycles: the jump must be determined this well to be repaired
   double slipJointMaxSigma = 0.25;    // cycles: jumps tried jointly in differences (whole-sky outages)
+  double pendingArcKeepSeconds = 10.0;  // an ended arc a jump decision waits on stays this long after the break
   gnss::AmbiguityResolutionOptions slipValidation{3.0, 0.999, 1};  // ratio, success rate, min fixed
   // IMU sessions (options.smoother.problem.imu set; it must outlive the smoother): the states
   // carry attitude and biases, consecutive states are tied by the preintegrated IMU factor and
