@@ -88,8 +88,8 @@ TEST(SolveDemoDrive, SmootherWithAndWithoutImuFixesWhereRtklibDoesNot) {
   }
   EXPECT_EQ(cluster.slips.repairedExact, cluster.slips.injected);
   // The window's head solution (each epoch as it came in): measured 289 of 289 fixed, none wrong,
-  // 2.5 / 3.1 mm, the 12 gap epochs on the IMU, every slip while tracking repaired exactly, and 66
-  // of the 98 re-acquisitions (the batch 80: it holds both sides of the tunnel).
+  // 2.5 / 3.1 mm, the 12 gap epochs on the IMU, every slip while tracking repaired exactly, and 74
+  // of the 98 re-acquisitions (the batch 80).
   EXPECT_EQ(window.score.epochs, 289u);
   EXPECT_GE(window.score.fixRate, 0.996);  // at most one float epoch
   EXPECT_EQ(window.score.wrongFixRate, 0.0);
@@ -102,7 +102,7 @@ TEST(SolveDemoDrive, SmootherWithAndWithoutImuFixesWhereRtklibDoesNot) {
   EXPECT_EQ(window.slips.falseAlarms, 0u);
   std::size_t reacquiredExact = 0;
   for (const auto& o : window.slips.byOutage) reacquiredExact += o.repairedExact;
-  EXPECT_GE(reacquiredExact, 64u);
+  EXPECT_GE(reacquiredExact, 72u);  // measured 74
 
   // RTKLIB with the demo's own data/rtklib_rtk.conf (G+E+C) and its combined copy, as tools/demo.sh
   // runs it. Measured: forward 62.3 % fixed, 2.2 % of those wrong; combined 84.4 %, 1.6 %.
