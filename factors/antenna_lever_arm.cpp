@@ -1,16 +1,12 @@
 #include "factors/antenna_lever_arm.h"
 
+#include "slipguard/core/rotations.h"
+
 #include <ceres/sized_cost_function.h>
 
 namespace slipguard::factors {
 
 namespace {
-
-Eigen::Matrix3d skew(const Eigen::Vector3d& a) {
-  Eigen::Matrix3d m;
-  m << 0.0, -a.z(), a.y(), a.z(), 0.0, -a.x(), -a.y(), a.x(), 0.0;
-  return m;
-}
 
 Eigen::Vector3d antennaPositionOf(const double* p, const double* q, const Eigen::Vector3d& lever) {
   Eigen::Vector3d a;

@@ -148,33 +148,39 @@ ceres::CostFunction* imuFactorCost(std::shared_ptr<const ins::ImuPreintegration>
   return factors::ImuPreintegrationFactor::Create(std::move(pre), normalGravityEcef(mid));
 }
 
+namespace {
+
+// The bias random walk between IMU states a and b (with the IMU factor, or across an IMU gap).
+FactorRecord addBiasWalk(ceres::Problem& problem, const ImuSession& imu, NavState& a, NavState& b, int k) {
+  FactorRecord record;
+  record.kind = FactorKind::BiasWalk;
+  record.epoch = k;
+  record.block = problem.AddResidualBlock(
+      new factors::BiasRandomWalkFactor(b.time - a.time, imu.gyroRandomWalk, imu.accelRandomWalk), nullptr, a.bias, b.bias);
+  return record;
+}
+
+}  // namespace
+
 std::vector<FactorRecord> addImuFactors(ceres::Problem& problem, const ImuSession& imu,
                                         std::shared_ptr<const ins::ImuPreintegration> pre, NavState& a, NavState& b, int k) {
-  std::vector<FactorRecord> records(2);
-  records[0].kind = FactorKind::Imu;
-  records[0].epoch = k;
-  records[0].block = problem.AddResidualBlock(imuFactorCost(std::move(pre), a, b), nullptr, a.position, a.attitude,
-                                              a.velocity, a.bias, b.position, b.attitude, b.velocity);
-  records[1].kind = FactorKind::BiasWalk;
-  records[1].epoch = k;
-  records[1].block = problem.AddResidualBlock(
-      new factors::BiasRandomWalkFactor(b.time - a.time, imu.gyroRandomWalk, imu.accelRandomWalk), nullptr, a.bias, b.bias);
-  return records;
+  FactorRecord imuFactor;
+  imuFactor.kind = FactorKind::Imu;
+  imuFactor.epoch = k;
+  imuFactor.block = problem.AddResidualBlock(imuFactorCost(std::move(pre), a, b), nullptr, a.position, a.attitude,
+                                             a.velocity, a.bias, b.position, b.attitude, b.velocity);
+  return {imuFactor, addBiasWalk(problem, imu, a, b, k)};
 }
 
 std::vector<FactorRecord> addImuGapFactors(ceres::Problem& problem, const ImuSession& imu, NavState& a, NavState& b, int k,
                                            double motionQHorizontal, double motionQVertical, double attitudeQ) {
-  const double dt = b.time - a.time;
-  std::vector<FactorRecord> records{addMotionFactor(problem, a, b, k, motionQHorizontal, motionQVertical), {}, {}};
-  records[1].kind = FactorKind::AttitudeWalk;
-  records[1].epoch = k;
-  records[1].block =
-      problem.AddResidualBlock(factors::AttitudeRandomWalkFactor::Create(dt, attitudeQ), nullptr, a.attitude, b.attitude);
-  records[2].kind = FactorKind::BiasWalk;
-  records[2].epoch = k;
-  records[2].block = problem.AddResidualBlock(
-      new factors::BiasRandomWalkFactor(dt, imu.gyroRandomWalk, imu.accelRandomWalk), nullptr, a.bias, b.bias);
-  return records;
+  const FactorRecord motion = addMotionFactor(problem, a, b, k, motionQHorizontal, motionQVertical);
+  FactorRecord attitudeWalk;
+  attitudeWalk.kind = FactorKind::AttitudeWalk;
+  attitudeWalk.epoch = k;
+  attitudeWalk.block = problem.AddResidualBlock(factors::AttitudeRandomWalkFactor::Create(b.time - a.time, attitudeQ),
+                                                nullptr, a.attitude, b.attitude);
+  return {motion, attitudeWalk, addBiasWalk(problem, imu, a, b, k)};
 }
 
 std::vector<FactorRecord> addInitialStatePriors(ceres::Problem& problem, NavState& s, int k, const Eigen::Quaterniond& attitude,

@@ -3,6 +3,7 @@
 #include "factors/antenna_lever_arm.h"
 #include "slipguard/core/earth.h"
 #include "slipguard/core/error.h"
+#include "slipguard/core/rotations.h"
 #include "settled_callback.h"
 #include "window_smoother_parts.h"
 
@@ -216,19 +217,25 @@ Eigen::Vector3d WindowSmoother::bodyRateOf(const Slot& slot) const {
 
 namespace {
 
-std::vector<std::vector<double>> valuesOf(const ceres::Problem& problem, const BlockLayout& layout) {
-  std::vector<std::vector<double>> values;
-  for (double* b : layout.blocks) values.emplace_back(b, b + problem.ParameterBlockSize(b));
+// The blocks' values one after another (restore() puts them back).
+std::vector<double> valuesOf(const ceres::Problem& problem, const std::vector<double*>& blocks) {
+  std::vector<double> values;
+  for (double* b : blocks) values.insert(values.end(), b, b + problem.ParameterBlockSize(b));
   return values;
 }
 
-void restore(const BlockLayout& layout, const std::vector<std::vector<double>>& values) {
-  for (std::size_t i = 0; i < layout.blocks.size(); ++i) std::copy(values[i].begin(), values[i].end(), layout.blocks[i]);
+void restore(const ceres::Problem& problem, const std::vector<double*>& blocks, const std::vector<double>& values) {
+  auto at = values.begin();
+  for (double* b : blocks) {
+    const int n = problem.ParameterBlockSize(b);
+    std::copy(at, at + n, b);
+    at += n;
+  }
 }
 
 }  // namespace
 
-BlockLayout WindowSmoother::layout() const {
+std::vector<double*> WindowSmoother::windowBlocks() const {
   std::vector<double*> blocks;
   for (const auto& slot : window_) {
     blocks.push_back(slot->state.position);
@@ -242,8 +249,10 @@ BlockLayout WindowSmoother::layout() const {
   if (static_cast<int>(blocks.size()) != problem_->NumParameterBlocks())
     throw Error("window: " + std::to_string(problem_->NumParameterBlocks()) + " parameter blocks in the problem, " +
                 std::to_string(blocks.size()) + " known");
-  return BlockLayout(*problem_, std::move(blocks));
+  return blocks;
 }
+
+BlockLayout WindowSmoother::layout() const { return BlockLayout(*problem_, windowBlocks()); }
 
 // Gauss-Newton on the window's dense normal equations: each epoch starts within centimetres
 // (the prediction, the last solution), where Levenberg-Marquardt with the window's wide trust
@@ -259,29 +268,30 @@ void WindowSmoother::solve() {
   const BlockLayout blocks = layout();
   const NormalEquationsBuilder builder(*problem_, blocks);
   const double tolerance = options_.smoother.problem.settledCostChange;
-  std::vector<std::vector<double>> before;  // the values before the last step
+  std::vector<double> before;  // the values before the last step
   double costBefore = 0.0;
   for (int iteration = 0; iteration < options_.maxIterations; ++iteration) {
     const NormalEquations ne = builder.build();
     // The cost at the last step's end comes with these equations: a step that raised it more
     // than rounding is not the near-linear case.
     if (!before.empty() && !(ne.cost <= costBefore + tolerance)) {
-      restore(blocks, before);
+      restore(*problem_, blocks.blocks, before);
       return solveWithCeres();
     }
-    auto lin = std::make_unique<Linearization>();
-    lin->layout = blocks;
-    lin->factor.compute(ne.H);
-    if (lin->factor.info() != Eigen::Success) return solveWithCeres();
-    const Eigen::VectorXd step = -lin->factor.solve(ne.g);
+    Eigen::LLT<Eigen::MatrixXd> factor(ne.H);
+    if (factor.info() != Eigen::Success) return solveWithCeres();
+    const Eigen::VectorXd step = -factor.solve(ne.g);
     if (!step.allFinite()) return solveWithCeres();
     const double predicted = -0.5 * ne.g.dot(step);  // 1/2 g^T H^-1 g
-    before = valuesOf(*problem_, blocks);
+    before = valuesOf(*problem_, blocks.blocks);
     costBefore = ne.cost;
     applyStep(*problem_, blocks, step);
     ++stats_.solverIterations;
     if (predicted <= tolerance) {  // settled
       lastConverged_ = true;
+      auto lin = std::make_unique<Linearization>();
+      lin->layout = blocks;
+      lin->factor = std::move(factor);
       solved_ = SolvedLinearization{std::move(lin), fingerprint()};
       return;
     }
@@ -292,8 +302,8 @@ void WindowSmoother::solve() {
 
 WindowSmoother::ProblemFingerprint WindowSmoother::fingerprint() const {
   ProblemFingerprint f;
-  f.layout = layout().blocks;
-  for (double* b : f.layout) f.values.insert(f.values.end(), b, b + problem_->ParameterBlockSize(b));
+  f.layout = windowBlocks();
+  f.values = valuesOf(*problem_, f.layout);
   f.residualBlocks = problem_->NumResidualBlocks();
   f.robust = losses_.robust();
   return f;
@@ -345,11 +355,8 @@ bool WindowSmoother::linearize(Linearization& lin, bool allPositions) {
     std::vector<Eigen::Index> at{o, o + 1, o + 2};
     if (hasImu()) {
       const Eigen::Quaterniond C(Eigen::Map<const Eigen::Vector4d>(slot.state.attitude));
-      const Eigen::Vector3d arm = C * options_.smoother.problem.imu->leverArm;
-      Eigen::Matrix3d skew;
-      skew << 0, -arm.z(), arm.y(), arm.z(), 0, -arm.x(), -arm.y(), arm.x(), 0;
       J.conservativeResize(3, 6);
-      J.rightCols<3>() = -skew;
+      J.rightCols<3>() = -skew(C * options_.smoother.problem.imu->leverArm);
       const Eigen::Index a = lin.layout.offset.at(slot.state.attitude);
       at.insert(at.end(), {a, a + 1, a + 2});
     }

@@ -152,6 +152,7 @@ class WindowSmoother {
   void addArcs(Slot& slot, std::vector<int>& newArcs);
   void addArcBlock(int arc, std::optional<SlipDecisionRecord> slip);
   void initialiseNewArcs(const Slot& slot, const std::vector<int>& newArcs);
+  std::vector<double*> windowBlocks() const;  // every parameter block, states then arcs
   BlockLayout layout() const;
   void solve();
   void solveWithCeres();
