@@ -75,10 +75,13 @@ struct FixedEpochs {
   double worstFixedError = 0;  // m, 3D vs truth
 };
 
-FixedEpochs fixedEpochsOf(const std::vector<io::PosRecord>& solution, const Eigen::Vector3d& truth) {
+// The fixed epochs of `solution` and the worst of them against `truth` (printed under `name`).
+FixedEpochs fixedEpochsOf(const std::string& name, const std::vector<io::PosRecord>& solution, const Eigen::Vector3d& truth) {
   FixedEpochs f;
   for (const auto& r : solution)
     if (r.quality == 1) f.worstFixedError = std::max(f.worstFixedError, (r.ecef - truth).norm()), ++f.fixed;
+  std::cout << name << ": " << f.fixed << " fixed of " << solution.size() << ", worst fixed 3D error "
+            << f.worstFixedError * 1e3 << " mm\n";
   return f;
 }
 
@@ -94,9 +97,7 @@ TEST(SolveSharedData, GeonetFixesAndNoFixIsOffByMoreThan3cm) {
   const auto solution = solutionOf(config);
   const auto s = scoreAgainstPoint(solution, kGeonetRoverTruth);
   printScore("geonet", s);
-  const FixedEpochs f = fixedEpochsOf(solution, kGeonetRoverTruth);
-  std::cout << "geonet: " << f.fixed << " fixed of " << solution.size() << ", worst fixed 3D error "
-            << f.worstFixedError * 1e3 << " mm\n";
+  const FixedEpochs f = fixedEpochsOf("geonet", solution, kGeonetRoverTruth);
   EXPECT_EQ(solution.size(), 120u);
   EXPECT_GE(f.fixed, 114u);
   EXPECT_LT(f.worstFixedError, 0.030);
@@ -110,16 +111,14 @@ TEST(SolveSharedData, GeonetFixesAndNoFixIsOffByMoreThan3cm) {
 // The same files with what is true of them: the rover stands still (SOURCE.txt). A white-noise
 // acceleration of 1e-14 m^2/s^3 lets it wander about 1 cm in the hour, enough to carry the
 // well-determined position through the five-satellite tail: 120 of 120 fixed, worst 8.3 mm
-// (the same integers as the kinematic solve). Much stiffer (1e-18) the fixed stage stops at 3.5x
-// the cost and ~18 mm off, so this is not "as small as possible".
+// (the same integers as the kinematic solve). Much stiffer (1e-18) Ceres stops the fixed stage at
+// 3.5x the cost and ~18 mm off (ill-conditioned), so this is not "as small as possible".
 TEST(SolveSharedData, GeonetAsStaticRoverFixesEveryEpochWithin1cm) {
   SLIPGUARD_REQUIRE_SHARED(dir, "geonet_0759_3040");
   const auto config =
       solveYaml(geonetYaml(dir) + "motion_q_horizontal: 1.0e-14\nmotion_q_vertical: 1.0e-14\n", "geonet_static");
   const auto solution = solutionOf(config);
-  const FixedEpochs f = fixedEpochsOf(solution, kGeonetRoverTruth);
-  std::cout << "geonet static: " << f.fixed << " fixed of " << solution.size() << ", worst fixed 3D error "
-            << f.worstFixedError * 1e3 << " mm\n";
+  const FixedEpochs f = fixedEpochsOf("geonet static", solution, kGeonetRoverTruth);
   EXPECT_EQ(solution.size(), 120u);
   EXPECT_EQ(f.fixed, 120u);
   EXPECT_LT(f.worstFixedError, 0.010);
