@@ -1,8 +1,12 @@
 #include "slipguard/graph/ambiguity_fixing.h"
 
 #include "slipguard/core/error.h"
+#include "slipguard/graph/sparse_covariance.h"
+#include "slipguard/graph/time_blocks.h"
 
+#include <algorithm>
 #include <chrono>
+#include <limits>
 #include <cmath>
 #include <map>
 #include <numeric>
@@ -48,7 +52,8 @@ std::vector<std::pair<int, int>> wideLanePairs(const std::vector<DdAmbiguity>& d
 }
 
 
-AmbiguityFixing resolveBatchAmbiguities(SessionProblem& problem, const gnss::AmbiguityResolutionOptions& options) {
+AmbiguityFixing resolveBatchAmbiguities(SessionProblem& problem, const gnss::AmbiguityResolutionOptions& options,
+                                        std::size_t maxPerDecision) {
   const auto start = std::chrono::steady_clock::now();
   AmbiguityFixing out;
   const AmbiguityArcs& arcs = problem.arcs();
@@ -78,58 +83,75 @@ AmbiguityFixing resolveBatchAmbiguities(SessionProblem& problem, const gnss::Amb
     return out;
   }
 
-  // Joint marginal covariance of every SD ambiguity from the whole batch.
-  std::vector<const double*> blocks;
-  blocks.reserve(n);
-  for (std::size_t i = 0; i < n; ++i) blocks.push_back(problem.ambiguity(static_cast<int>(i)));
-  ceres::Covariance::Options co;
-  co.algorithm_type = ceres::SPARSE_QR;
-  co.num_threads = 1;
-  ceres::Covariance covariance(co);
-  if (!covariance.Compute(blocks, &problem.problem())) {
+  // Blocks of DDs whose arcs start close in time, each decided with its joint marginal
+  // covariance from the whole batch; in the time order a block's arcs and references all stay
+  // past the last start among them, so that every pair of them is on the factor's pattern
+  // (sparse_covariance.h).
+  std::vector<int> startEpoch;
+  for (const auto& dd : out.dds) startEpoch.push_back(arcs[dd.arc].firstEpoch);
+  const auto blocks = timeBlocks(startEpoch, std::numeric_limits<int>::max(), maxPerDecision);
+  std::map<int, int> keepUntil;
+  for (const auto& block : blocks) {
+    int lastStart = 0;
+    for (const std::size_t k : block)
+      lastStart = std::max({lastStart, arcs[out.dds[k].arc].firstEpoch, arcs[out.dds[k].refArc].firstEpoch});
+    for (const std::size_t k : block)
+      for (const int arc : {out.dds[k].arc, out.dds[k].refArc}) keepUntil[arc] = std::max(keepUntil[arc], lastStart);
+  }
+  const SparseCovariance covariance(problem.problem(), timeOrder(problem, 0, keepUntil));
+  if (!covariance.ok()) {
     out.reason = "the ambiguity covariance could not be computed (rank-deficient problem)";
     return out;
   }
-  Eigen::MatrixXd Qsd(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(n));
-  covariance.GetCovarianceMatrix(blocks, Qsd.data());  // symmetric: row/column order does not matter
-
-  const Eigen::Index m = static_cast<Eigen::Index>(out.dds.size());
-  Eigen::MatrixXd D = Eigen::MatrixXd::Zero(m, static_cast<Eigen::Index>(n));
-  Eigen::VectorXd a(m);
-  for (Eigen::Index k = 0; k < m; ++k) {
-    DdAmbiguity& dd = out.dds[static_cast<std::size_t>(k)];
-    D(k, dd.arc) = 1.0;
-    D(k, dd.refArc) = -1.0;
-    dd.floatValue = arcs[dd.arc].value - arcs[dd.refArc].value;
-    a(k) = dd.floatValue;
-  }
-  const Eigen::MatrixXd Q = D * Qsd * D.transpose();
-  for (Eigen::Index k = 0; k < m; ++k) out.dds[static_cast<std::size_t>(k)].sigma = std::sqrt(Q(k, k));
-
-  const auto pairs = wideLanePairs(out.dds, arcs, problem.session().bands);
-  gnss::WideLaneFirstResolution r;
-  try {
-    r = gnss::resolveWideLaneFirst(a, Q, pairs, options);
-  } catch (const Error& e) {
-    // A covariance LAMBDA refuses (not symmetric or not positive definite to its checks):
-    // the solution stays float, with the reason in summary.json.
-    out.reason = std::string("integer resolution refused the DD covariance: ") + e.what();
-    out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    return out;
-  }
-  out.wideLanesFixed = r.wideLanesFixed;
-  out.ratio = r.final.ratio;
-  out.successRate = r.final.successRate;
-  out.fixed = r.final.fixed;
-  out.reason = r.final.reason;
-  if (r.final.fixed) {
-    for (std::size_t j = 0; j < r.final.fixedIndices.size(); ++j) {
-      DdAmbiguity& dd = out.dds[static_cast<std::size_t>(r.final.fixedIndices[j])];
-      dd.fixed = r.final.integers(static_cast<Eigen::Index>(j));
-      out.fixedArcs.insert(dd.arc);
-      out.fixedArcs.insert(dd.refArc);
+  std::set<std::string> reasons;
+  for (const auto& block : blocks) {
+    std::vector<DdAmbiguity> dds;
+    std::map<int, Eigen::Index> column;  // arc -> its place in the block's covariance
+    std::vector<const double*> sdBlocks;
+    auto place = [&](int arc) {
+      if (column.emplace(arc, static_cast<Eigen::Index>(sdBlocks.size())).second) sdBlocks.push_back(problem.ambiguity(arc));
+    };
+    for (const std::size_t k : block) place(out.dds[k].refArc);
+    for (const std::size_t k : block) place(out.dds[k].arc), dds.push_back(out.dds[k]);
+    const Eigen::MatrixXd Qsd = covariance.matrix(sdBlocks);
+    const Eigen::Index m = static_cast<Eigen::Index>(dds.size());
+    Eigen::MatrixXd D = Eigen::MatrixXd::Zero(m, static_cast<Eigen::Index>(sdBlocks.size()));
+    Eigen::VectorXd a(m);
+    for (Eigen::Index k = 0; k < m; ++k) {
+      DdAmbiguity& dd = dds[static_cast<std::size_t>(k)];
+      D(k, column.at(dd.arc)) = 1.0;
+      D(k, column.at(dd.refArc)) = -1.0;
+      dd.floatValue = arcs[dd.arc].value - arcs[dd.refArc].value;
+      a(k) = dd.floatValue;
     }
+    const Eigen::MatrixXd Q = D * Qsd * D.transpose();
+    for (Eigen::Index k = 0; k < m; ++k) dds[static_cast<std::size_t>(k)].sigma = std::sqrt(Q(k, k));
+    gnss::WideLaneFirstResolution r;
+    try {
+      r = gnss::resolveWideLaneFirst(a, Q, wideLanePairs(dds, arcs, problem.session().bands), options);
+    } catch (const Error& e) {
+      // A covariance LAMBDA refuses (not symmetric or not positive definite to its checks):
+      // the block stays float, with the reason in summary.json.
+      reasons.insert(std::string("integer resolution refused the DD covariance: ") + e.what());
+      r = gnss::WideLaneFirstResolution{};
+    }
+    out.wideLanesFixed += r.wideLanesFixed;
+    if (!r.final.reason.empty()) reasons.insert(r.final.reason);
+    if (r.final.fixed) {
+      out.ratio = out.fixed ? std::min(out.ratio, r.final.ratio) : r.final.ratio;
+      out.successRate = out.fixed ? out.successRate * r.final.successRate : r.final.successRate;
+      out.fixed = true;
+      for (std::size_t j = 0; j < r.final.fixedIndices.size(); ++j) {
+        DdAmbiguity& dd = dds[static_cast<std::size_t>(r.final.fixedIndices[j])];
+        dd.fixed = r.final.integers(static_cast<Eigen::Index>(j));
+        out.fixedArcs.insert(dd.arc);
+        out.fixedArcs.insert(dd.refArc);
+      }
+    }
+    for (std::size_t i = 0; i < block.size(); ++i) out.dds[block[i]] = dds[i];
   }
+  out.decisionBlocks = static_cast<int>(blocks.size());
+  for (const auto& reason : reasons) out.reason += (out.reason.empty() ? "" : "; ") + reason;
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return out;
 }

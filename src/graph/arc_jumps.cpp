@@ -2,6 +2,8 @@
 
 #include "slipguard/core/error.h"
 #include "slipguard/core/statistics.h"
+#include "slipguard/graph/sparse_covariance.h"
+#include "slipguard/graph/time_blocks.h"
 
 #include <algorithm>
 #include <cmath>
@@ -9,35 +11,46 @@
 
 namespace slipguard::graph {
 
-std::optional<Eigen::MatrixXd> estimateArcJumps(SessionProblem& problem, std::vector<ArcJump>& jumps) {
-  if (jumps.empty()) return Eigen::MatrixXd(0, 0);
-  std::map<int, Eigen::Index> index;
-  std::vector<const double*> blocks;
-  for (const auto& j : jumps)
-    for (const int arc : {j.before, j.after})
-      if (index.emplace(arc, static_cast<Eigen::Index>(blocks.size())).second) blocks.push_back(problem.ambiguity(arc));
-  ceres::Covariance::Options co;
-  co.algorithm_type = ceres::SPARSE_QR;
-  co.num_threads = 1;
-  ceres::Covariance covariance(co);
-  std::vector<std::pair<const double*, const double*>> pairs;
-  for (std::size_t a = 0; a < blocks.size(); ++a)
-    for (std::size_t b = a; b < blocks.size(); ++b) pairs.emplace_back(blocks[a], blocks[b]);
-  if (!covariance.Compute(pairs, &problem.problem())) return std::nullopt;
-  const Eigen::Index n = static_cast<Eigen::Index>(blocks.size());
-  Eigen::MatrixXd Q(n, n);
-  covariance.GetCovarianceMatrix(blocks, Q.data());
-  const Eigen::Index m = static_cast<Eigen::Index>(jumps.size());
-  Eigen::MatrixXd D = Eigen::MatrixXd::Zero(m, n);
-  for (Eigen::Index k = 0; k < m; ++k) {
-    ArcJump& j = jumps[static_cast<std::size_t>(k)];
-    D(k, index.at(j.after)) = 1;
-    D(k, index.at(j.before)) = -1;
-    j.floatCycles = problem.arcs()[j.after].value - problem.arcs()[j.before].value;
+std::vector<std::vector<std::size_t>> jumpBlocks(const std::vector<ArcJump>& jumps, const AmbiguityArcs& arcs,
+                                                 int maxGapEpochs, std::size_t maxJumps) {
+  std::vector<int> breakEpoch;
+  for (const auto& j : jumps) breakEpoch.push_back(arcs[j.after].firstEpoch);
+  return timeBlocks(breakEpoch, maxGapEpochs, maxJumps);
+}
+
+std::optional<std::vector<Eigen::MatrixXd>> estimateArcJumps(SessionProblem& problem, std::vector<ArcJump>& jumps,
+                                                             const std::vector<std::vector<std::size_t>>& blocks) {
+  std::vector<Eigen::MatrixXd> out;
+  if (jumps.empty()) return out;
+  // A block's arcs all stay in the elimination order past its last break: every pair of them
+  // is then on the factor's pattern (no solve), and the other arcs leave at their end.
+  std::map<int, int> keepUntil;
+  for (const auto& block : blocks) {
+    int last = 0;
+    for (const std::size_t k : block) last = std::max(last, problem.arcs()[jumps[k].after].firstEpoch);
+    for (const std::size_t k : block)
+      for (const int arc : {jumps[k].before, jumps[k].after}) keepUntil[arc] = std::max(keepUntil[arc], last);
   }
-  Eigen::MatrixXd C = D * Q * D.transpose();
-  for (Eigen::Index k = 0; k < m; ++k) jumps[static_cast<std::size_t>(k)].sigma = std::sqrt(std::max(0.0, C(k, k)));
-  return C;
+  const SparseCovariance covariance(problem.problem(), timeOrder(problem, 0, keepUntil));
+  for (const auto& block : blocks) {
+    std::map<int, Eigen::Index> index;
+    std::vector<const double*> arcBlocks;
+    for (const std::size_t k : block)
+      for (const int arc : {jumps[k].before, jumps[k].after})
+        if (index.emplace(arc, static_cast<Eigen::Index>(arcBlocks.size())).second) arcBlocks.push_back(problem.ambiguity(arc));
+    const Eigen::MatrixXd Q = covariance.matrix(arcBlocks);
+    const Eigen::Index m = static_cast<Eigen::Index>(block.size());
+    Eigen::MatrixXd D = Eigen::MatrixXd::Zero(m, static_cast<Eigen::Index>(arcBlocks.size()));
+    for (Eigen::Index i = 0; i < m; ++i) {
+      ArcJump& j = jumps[block[static_cast<std::size_t>(i)]];
+      D(i, index.at(j.after)) = 1;
+      D(i, index.at(j.before)) = -1;
+      j.floatCycles = problem.arcs()[j.after].value - problem.arcs()[j.before].value;
+    }
+    out.push_back(D * Q * D.transpose());
+    for (Eigen::Index i = 0; i < m; ++i) jumps[block[static_cast<std::size_t>(i)]].sigma = std::sqrt(std::max(0.0, out.back()(i, i)));
+  }
+  return out;
 }
 
 namespace {
@@ -172,6 +185,36 @@ ArcJumpValidation resolveArcJumps(std::vector<ArcJump>& jumps, const Eigen::Matr
     ++out.validated;
     ++out.tested;  // counted with the rows it anchors
   }
+  return out;
+}
+
+ArcJumpValidation resolveArcJumpBlocks(std::vector<ArcJump>& jumps, const std::vector<std::vector<std::size_t>>& blocks,
+                                       const std::vector<Eigen::MatrixXd>& covariances, const AmbiguityArcs& arcs,
+                                       const std::map<char, std::vector<char>>& bands,
+                                       const gnss::AmbiguityResolutionOptions& options, double maxSigma,
+                                       double modelFalseAlarm, double jumpSigmaFloor) {
+  if (blocks.size() != covariances.size()) throw Error("arc jumps: one covariance per block expected");
+  ArcJumpValidation out;
+  bool anyFixed = false;
+  std::set<std::string> reasons;
+  for (std::size_t b = 0; b < blocks.size(); ++b) {
+    std::vector<ArcJump> sub;
+    for (const std::size_t k : blocks[b]) sub.push_back(jumps[k]);
+    const ArcJumpValidation v = resolveArcJumps(sub, covariances[b], arcs, bands, options, maxSigma, modelFalseAlarm, jumpSigmaFloor);
+    for (std::size_t i = 0; i < sub.size(); ++i) jumps[blocks[b][i]] = sub[i];
+    out.tested += v.tested;
+    out.validated += v.validated;
+    out.epochsFailingModelTest += v.epochsFailingModelTest;
+    out.fitOfValidated += v.fitOfValidated;
+    if (v.validated > 0) {
+      out.ratio = anyFixed ? std::min(out.ratio, v.ratio) : v.ratio;
+      out.successRate = anyFixed ? out.successRate * v.successRate : v.successRate;
+      anyFixed = true;
+    } else if (!v.reason.empty()) {
+      reasons.insert(v.reason);
+    }
+  }
+  for (const auto& r : reasons) out.reason += (out.reason.empty() ? "" : "; ") + r;
   return out;
 }
 

@@ -1,7 +1,10 @@
 #include "slipguard/graph/batch_smoother.h"
 
+#include "slipguard/graph/sparse_covariance.h"
+
 #include <chrono>
 #include <cmath>
+#include <memory>
 #include <set>
 
 namespace slipguard::graph {
@@ -23,36 +26,23 @@ SolverStage runStage(SessionProblem& problem, const std::string& name, int maxIt
 
 // Marginal covariances from the whole batch: every epoch's position, and in IMU sessions its
 // attitude (3x3 in the tangent space: a rotation in the ECEF frame, as EigenQuaternionManifold
-// perturbs on the left) and biases (6x6), from one factorisation. Fixed arcs are held constant
-// meanwhile: their DDs are held at integers (sigma 1e-3 cycles), so this changes the result
-// negligibly, and it keeps the factorisation banded (a free ambiguity couples every epoch of its
-// arc; the held ones would make the sparse QR fill in over the whole session).
+// perturbs on the left) and biases (6x6), from one sparse factorisation in time order and its
+// selected inverse (sparse_covariance.h). Fixed arcs are held constant meanwhile: their DDs are
+// held at integers (sigma 1e-3 cycles), so this changes the result negligibly, and it keeps the
+// factor banded (a hold joins an arc to its reference arc, which may be far away in time).
 bool marginalCovariances(SessionProblem& problem, const std::set<int>& fixedArcs, std::vector<EpochSolution>& epochs) {
-  std::vector<std::pair<const double*, const double*>> pairs;
-  for (auto& s : problem.states()) {
-    pairs.emplace_back(s.position, s.position);
-    if (problem.hasImu()) pairs.emplace_back(s.attitude, s.attitude), pairs.emplace_back(s.bias, s.bias);
-  }
   for (const int arc : fixedArcs) problem.problem().SetParameterBlockConstant(problem.ambiguity(arc));
-  ceres::Covariance::Options co;
-  co.algorithm_type = ceres::SPARSE_QR;
-  co.num_threads = 1;
-  ceres::Covariance covariance(co);
-  const bool ok = covariance.Compute(pairs, &problem.problem());
+  const auto covariance = std::make_unique<SparseCovariance>(problem.problem(), timeOrder(problem, 0));
   for (const int arc : fixedArcs) problem.problem().SetParameterBlockVariable(problem.ambiguity(arc));
-  if (!ok) return false;
+  if (!covariance->ok()) return false;
   for (std::size_t k = 0; k < epochs.size(); ++k) {
-    const NavState& s = problem.states()[k];
-    double c[36];
-    covariance.GetCovarianceBlock(s.position, s.position, c);
-    epochs[k].positionCovariance = Eigen::Map<Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(c);
+    NavState& s = problem.states()[k];
+    epochs[k].positionCovariance = covariance->block(s.position, s.position);
     if (!problem.hasImu()) continue;
-    covariance.GetCovarianceBlockInTangentSpace(s.attitude, s.attitude, c);
     // EigenQuaternionManifold's tangent is half the rotation vector (Plus multiplies by
     // [cos|d|, sin|d| d/|d|], a rotation by 2|d|): the rotation's covariance is four times it.
-    epochs[k].attitudeCovariance = 4.0 * Eigen::Map<Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(c);
-    covariance.GetCovarianceBlock(s.bias, s.bias, c);
-    epochs[k].biasCovariance = Eigen::Map<Eigen::Matrix<double, 6, 6, Eigen::RowMajor>>(c);
+    epochs[k].attitudeCovariance = 4.0 * covariance->block(s.attitude, s.attitude);
+    epochs[k].biasCovariance = covariance->block(s.bias, s.bias);
   }
   return true;
 }

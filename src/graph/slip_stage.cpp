@@ -165,9 +165,12 @@ SlipStageResult runSlipStage(Session& session, std::unique_ptr<SessionProblem>& 
       jumpOf[i] = jumps.size();
       jumps.push_back(ArcJump{breaks[i].before, breaks[i].after, 0, 0, std::nullopt});
     }
-  if (const auto covariance = estimateArcJumps(*problem, jumps))
-    result.validation = resolveArcJumps(jumps, *covariance, problem->arcs(), session.bands, options.validation, options.maxJumpSigma,
-                                        options.costFalseAlarm, options.jumpSigmaFloor);
+  // Jumps further apart than a repairable outage are decided apart.
+  const int repairEpochs = static_cast<int>(std::ceil(options.maxRepairGapS / std::max(session.interval, 1e-3))) + 1;
+  const auto blocks = jumpBlocks(jumps, problem->arcs(), repairEpochs, options.maxJumpsPerDecision);
+  if (const auto covariances = estimateArcJumps(*problem, jumps, blocks))
+    result.validation = resolveArcJumpBlocks(jumps, blocks, *covariances, problem->arcs(), session.bands, options.validation,
+                                             options.maxJumpSigma, options.costFalseAlarm, options.jumpSigmaFloor);
   else
     result.validation.reason = "the arcs' covariance could not be computed";
 

@@ -172,6 +172,7 @@ io::JsonObject solveSummary(const Session& session, const SessionProblem& proble
   fixing.add("dd_ambiguities", result.fixing.dds.size())
       .add("fixed", fixedDds)
       .add("wide_lanes_fixed", result.fixing.wideLanesFixed)
+      .add("decision_blocks", result.fixing.decisionBlocks)
       .add("ratio", result.fixing.ratio)
       .add("success_rate", result.fixing.successRate)
       .add("validated", result.fixing.fixed)

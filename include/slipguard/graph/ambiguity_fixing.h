@@ -1,15 +1,19 @@
 #pragma once
 // Integer ambiguity resolution of the whole batch. The float SD ambiguities and their joint
 // marginal covariance come from the full problem (every epoch's information, forward and
-// backward in time at once, through Ceres' sparse covariance), so an arc is fixed with all the
-// data that observed it: the batch fixes epochs a forward filter cannot.
+// backward in time at once, sparse_covariance.h), so an arc is fixed with all the data that
+// observed it: the batch fixes epochs a forward filter cannot.
 //
 // Double differences: arcs linked by carrier factors (the same system and signal, tracked at a
 // common epoch, directly or through others) form a component; its longest arc is the reference
 // and every other arc gives one DD ambiguity N_i - N_ref. Across components nothing is
 // observable, so they are never differenced with each other. The DDs go to LAMBDA wide-lane
 // first (pairs of the same satellites on the first two bands), with the ratio test, the
-// bootstrapping success rate and partial fixing (gnss/ambiguity_resolution.h).
+// bootstrapping success rate and partial fixing (gnss/ambiguity_resolution.h), in blocks of at
+// most maxPerDecision DDs whose arcs start close in time (time_blocks.h), each block validated
+// on its own marginal distribution (its success rate is that of its own integers; the joint
+// one is at least the product). One LAMBDA over an hour's ~800 DDs spent most of the solve in
+// its decorrelation (the cube of the count); the sessions of ../shared/data fit in one block.
 #include "slipguard/gnss/ambiguity_resolution.h"
 #include "slipguard/graph/session_problem.h"
 
@@ -36,7 +40,8 @@ struct AmbiguityFixing {
   std::vector<int> refOf;        // per arc: its component's reference arc
   std::set<int> fixedArcs;       // arcs whose DD to their reference is held (references of fixed components too)
   int wideLanesFixed = 0;
-  double ratio = 0, successRate = 0;
+  int decisionBlocks = 0;        // LAMBDA calls (time blocks of DDs)
+  double ratio = 0, successRate = 0;  // the smallest ratio and the product of the success rates of the blocks that fixed
   double seconds = 0;            // covariance + search time
 };
 
@@ -46,7 +51,8 @@ std::vector<std::pair<int, int>> wideLanePairs(const std::vector<DdAmbiguity>& d
                                                const std::map<char, std::vector<char>>& bands);
 
 /// Resolves the DD ambiguities of the solved float problem (does not change it).
-AmbiguityFixing resolveBatchAmbiguities(SessionProblem& problem, const gnss::AmbiguityResolutionOptions& options);
+AmbiguityFixing resolveBatchAmbiguities(SessionProblem& problem, const gnss::AmbiguityResolutionOptions& options,
+                                        std::size_t maxPerDecision = 200);
 
 /// Adds a hold factor for every fixed DD of `fixing`.
 void holdFixedAmbiguities(SessionProblem& problem, const AmbiguityFixing& fixing);

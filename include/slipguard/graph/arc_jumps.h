@@ -37,9 +37,16 @@ struct ArcJump {
   bool commonShift = false;  // a cluster's pivot: its integer is the rounded float (see below)
 };
 
-/// Float jumps and their sigmas from the marginal covariance of the arcs involved; returns the
-/// jumps' joint covariance (cycles^2), nullopt if it cannot be computed (jumps unchanged).
-std::optional<Eigen::MatrixXd> estimateArcJumps(SessionProblem& problem, std::vector<ArcJump>& jumps);
+/// The jumps grouped for their joint decisions (indices into `jumps`) by their break epochs
+/// (time_blocks.h: one epoch's breaks, a tunnel's cluster, are decided as one).
+std::vector<std::vector<std::size_t>> jumpBlocks(const std::vector<ArcJump>& jumps, const AmbiguityArcs& arcs,
+                                                 int maxGapEpochs, std::size_t maxJumps);
+
+/// Float jumps and their sigmas from the marginal covariance of the arcs involved (sparse, in
+/// time order, each block's arcs kept together on the factor's pattern, sparse_covariance.h);
+/// returns each block's joint covariance (cycles^2), nullopt if H is singular (jumps unchanged).
+std::optional<std::vector<Eigen::MatrixXd>> estimateArcJumps(SessionProblem& problem, std::vector<ArcJump>& jumps,
+                                                             const std::vector<std::vector<std::size_t>>& blocks);
 
 struct ArcJumpValidation {
   double ratio = 0, successRate = 0;
@@ -53,5 +60,14 @@ ArcJumpValidation resolveArcJumps(std::vector<ArcJump>& jumps, const Eigen::Matr
                                   const std::map<char, std::vector<char>>& bands,
                                   const gnss::AmbiguityResolutionOptions& options, double maxSigma,
                                   double modelFalseAlarm, double jumpSigmaFloor);
+
+/// resolveArcJumps block by block, each validated on its own; the counts and the fit summed,
+/// the ratio the smallest and the success rate the product over the blocks that fixed, the
+/// reasons of those that did not joined.
+ArcJumpValidation resolveArcJumpBlocks(std::vector<ArcJump>& jumps, const std::vector<std::vector<std::size_t>>& blocks,
+                                       const std::vector<Eigen::MatrixXd>& covariances, const AmbiguityArcs& arcs,
+                                       const std::map<char, std::vector<char>>& bands,
+                                       const gnss::AmbiguityResolutionOptions& options, double maxSigma,
+                                       double modelFalseAlarm, double jumpSigmaFloor);
 
 }  // namespace slipguard::graph

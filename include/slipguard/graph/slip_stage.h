@@ -59,6 +59,7 @@ struct SlipStageOptions {
   double costFalseAlarm = 1e-3;
   double halfCycleFalseAlarm = 1e-3;
   double jumpSigmaFloor = 0.02;  // cycles, in the model test (arc_jumps.h)
+  std::size_t maxJumpsPerDecision = 200;  // jumps decided jointly, at most (arc_jumps.h jumpBlocks)
   bool imuInnovation = true;  // IMU sessions: the innovation test's candidates join round 1
   ImuInnovationOptions innovation;
 };
