@@ -81,6 +81,15 @@ bool CsvReader::next(std::vector<std::string>& fields) {
   return false;
 }
 
+bool CsvReader::atEnd() {
+  std::string line;
+  while (std::getline(in_, line)) {
+    ++line_;
+    if (!isSkippable(line)) return false;
+  }
+  return true;
+}
+
 double CsvReader::number(const std::vector<std::string>& fields, std::size_t col) const {
   const auto v = parseDouble(fields.at(col));
   if (!v || !std::isfinite(*v))

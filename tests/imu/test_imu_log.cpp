@@ -94,6 +94,30 @@ TEST(ImuLog, GarbageIsAnErrorWithFileAndLine) {
   EXPECT_THROW(readImuLog(path, w), Error);
 }
 
+// A logger cut off while writing its last row: the streaming reader (the window's) skips it with
+// a counted warning; the batch's reader and a short row anywhere else are errors with the line.
+TEST(ImuLog, TruncatedLastRowIsAWarningWhileStreamingAndAnErrorOtherwise) {
+  const std::string path = scratchDir() + "/cut.csv";
+  writeFile(path, "gpst,imu,gx,gy,gz,ax,ay,az\n100.00,0,1,1,1,1,1,1\n100.01,0,1,1,1,1,1,1\n100.02,0,1,1\n\n# end\n");
+  WarningLog w = quietWarnings();
+  ImuLogReader reader(path, w, true);
+  ImuSample s;
+  int rows = 0;
+  while (reader.next(s)) ++rows;
+  EXPECT_EQ(rows, 2);
+  EXPECT_EQ(w.count(kWarnTruncatedLastRow), 1u);
+  try {
+    readImuLog(path, w);
+    FAIL() << "expected an error";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.line(), 4);
+  }
+  writeFile(path, "gpst,imu,gx,gy,gz,ax,ay,az\n100.00,0,1,1,1,1,1,1\n100.01,0,1,1\n100.02,0,1,1,1,1,1,1\n");
+  ImuLogReader middle(path, w, true);
+  EXPECT_TRUE(middle.next(s));
+  EXPECT_THROW(middle.next(s), Error);
+}
+
 TEST(ClusterDescription, RoundTripAndCalibration) {
   const std::string dir = scratchDir();
   ImuCalibration cal;

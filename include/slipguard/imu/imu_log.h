@@ -11,6 +11,7 @@
 // wrong field count is a slipguard::Error naming the file and line.
 #include "slipguard/core/time.h"
 #include "slipguard/core/warnings.h"
+#include "slipguard/io/csv.h"
 #include "slipguard/io/progress.h"
 
 #include <Eigen/Core>
@@ -21,10 +22,11 @@
 
 namespace slipguard::imu {
 
-/// Warning categories counted by readImuLog.
+/// Warning categories counted by readImuLog and ImuLogReader.
 inline constexpr const char* kWarnNonFinite = "imu_non_finite_value";
 inline constexpr const char* kWarnTimeBackwards = "imu_time_backwards";
 inline constexpr const char* kWarnDuplicateRow = "imu_duplicate_time";
+inline constexpr const char* kWarnTruncatedLastRow = "imu_truncated_last_row";
 
 /// One sample of one IMU as stored in the log (counts or SI, sensor frame).
 struct ImuSample {
@@ -42,6 +44,26 @@ struct ImuLog {
 
   /// Samples grouped by IMU id, each in time order.
   std::map<int, std::vector<ImuSample>> byImu() const;
+};
+
+/// The log a row at a time (the sliding window reads it as the GNSS epochs advance), with the
+/// checks above. `lenientLastRow`: a last row with too few fields (a logger cut off while
+/// writing it) is skipped with a counted warning (kWarnTruncatedLastRow) instead of an error.
+class ImuLogReader {
+ public:
+  ImuLogReader(const std::string& path, WarningLog& warnings, bool lenientLastRow = false);
+  /// The next good row; false at the end of the log.
+  bool next(ImuSample& sample);
+  std::size_t bytesRead() { return csv_.bytesRead(); }
+  const std::string& path() const { return csv_.path(); }
+
+ private:
+  io::CsvReader csv_;
+  WarningLog& warnings_;
+  bool lenientLastRow_;
+  std::size_t cTime_, cImu_, cols_[6];
+  std::map<int, GpsTime> lastTime_;
+  std::vector<std::string> fields_;
 };
 
 /// Reads an IMU cluster log; bad rows are skipped and counted in `warnings`.

@@ -26,6 +26,8 @@ class CsvReader {
   /// skipped. A row whose field count differs from the header throws with its line number.
   bool next(std::vector<std::string>& fields);
   long lineNumber() const { return line_; }
+  /// Nothing but blank and comment lines is left (e.g. after a row that failed: was it the last?).
+  bool atEnd();
   /// Bytes of the file read so far (for progress reports).
   std::size_t bytesRead();
   const std::string& path() const { return path_; }
