@@ -44,38 +44,30 @@ std::vector<std::pair<std::size_t, std::size_t>> runsOf(const std::vector<std::u
   }
   return runs;
 }
-}  // namespace
 
-ConsistencyResult runConsistencyTest(const std::map<int, EpochSeries>& series,
-                                     const std::map<int, Eigen::Vector3d>& leverArm, double rateHz,
-                                     const ConsistencyOptions& options, WarningLog& warnings) {
-  ConsistencyResult result;
-  if (series.empty()) return result;
-  const std::size_t epochs = series.begin()->second.available.size();
+bool earlierFault(const FaultInterval& a, const FaultInterval& b) {
+  return a.onset < b.onset || (a.onset == b.onset && a.imu < b.imu);
+}
+
+// Each IMU's residual against the median of the others, and the signal it is relative to; `has`
+// = the number of usable IMUs at the epoch (0: not tested there).
+struct Residuals {
   std::vector<int> ids;
-  for (const auto& [id, s] : series) ids.push_back(id);
-  const int n = static_cast<int>(ids.size());
+  std::size_t epochs = 0;
+  std::vector<std::vector<Vector6d>> residual, reference;
+  std::vector<std::vector<std::uint8_t>> has;
+};
 
-  // Stuck and saturated stretches are excluded as they are.
-  for (int id : ids) {
-    const EpochSeries& s = series.at(id);
-    std::vector<std::uint8_t>& ex = result.excluded[id];
-    ex.assign(epochs, 0);
-    for (const char* kind : {"stuck", "saturated"}) {
-      const std::vector<std::uint8_t>& flag = std::string(kind) == "stuck" ? s.stuck : s.saturated;
-      for (const auto& [a, b] : runsOf(flag)) {
-        for (std::size_t k = a; k <= b; ++k) ex[k] = 1;
-        const std::size_t known = std::string(kind) == "stuck" ? std::min(b, a + options.stuckMinRun - 1) : a;
-        result.faults.push_back({id, kind, a, known, b, 0.0});
-      }
-    }
-  }
-  if (n < 2) return result;
-
+Residuals residualsAgainstOthers(const std::map<int, EpochSeries>& series, const std::map<int, Eigen::Vector3d>& leverArm,
+                                 double rateHz) {
+  Residuals out;
+  for (const auto& [id, s] : series) out.ids.push_back(id);
+  const int n = static_cast<int>(out.ids.size());
+  const std::size_t epochs = out.epochs = series.begin()->second.available.size();
   // Index-based views (the loops below run per epoch: no map look-ups or allocations there).
   std::vector<const EpochSeries*> ser;
   std::vector<Eigen::Vector3d> lever;
-  for (int id : ids) ser.push_back(&series.at(id)), lever.push_back(leverArm.at(id));
+  for (int id : out.ids) ser.push_back(&series.at(id)), lever.push_back(leverArm.at(id));
   auto usableAt = [&](int i, std::size_t k) { return ser[i]->available[k] && !ser[i]->stuck[k] && !ser[i]->saturated[k]; };
 
   // Robust angular rate and its derivative, to move every accelerometer to the centroid.
@@ -93,19 +85,9 @@ ConsistencyResult runConsistencyTest(const std::map<int, EpochSeries>& series,
     return b > a ? Eigen::Vector3d((omega[b] - omega[a]) * rateHz / static_cast<double>(b - a)) : Eigen::Vector3d::Zero();
   };
 
-  // Residual of each IMU against the median of the others, and the signal it is relative to.
-  std::map<int, std::vector<Vector6d>> residual, reference;
-  std::map<int, std::vector<std::uint8_t>> has;
-  std::vector<std::vector<Vector6d>*> residualOf, referenceOf;
-  std::vector<std::vector<std::uint8_t>*> hasOf;
-  for (int id : ids) {
-    residual[id].assign(epochs, Vector6d::Zero());
-    reference[id].assign(epochs, Vector6d::Zero());
-    has[id].assign(epochs, 0);
-    residualOf.push_back(&residual[id]);
-    referenceOf.push_back(&reference[id]);
-    hasOf.push_back(&has[id]);
-  }
+  out.residual.assign(n, std::vector<Vector6d>(epochs, Vector6d::Zero()));
+  out.reference.assign(n, std::vector<Vector6d>(epochs, Vector6d::Zero()));
+  out.has.assign(n, std::vector<std::uint8_t>(epochs, 0));
   std::vector<int> set;
   std::vector<Eigen::Vector3d> moved(n), og, oa;
   set.reserve(n);
@@ -124,41 +106,81 @@ ConsistencyResult runConsistencyTest(const std::map<int, EpochSeries>& series,
       for (int j : set)
         if (j != i) og.push_back(ser[j]->gyro[k]), oa.push_back(moved[j]);
       const Eigen::Vector3d mg = componentMedian(og), ma = componentMedian(oa);
-      (*residualOf[i])[k] << ser[i]->gyro[k] - mg, moved[i] - ma;
-      (*referenceOf[i])[k] << mg.cwiseAbs(), ma.cwiseAbs();
-      (*hasOf[i])[k] = static_cast<std::uint8_t>(set.size());
+      out.residual[i][k] << ser[i]->gyro[k] - mg, moved[i] - ma;
+      out.reference[i][k] << mg.cwiseAbs(), ma.cwiseAbs();
+      out.has[i][k] = static_cast<std::uint8_t>(set.size());
     }
   }
+  return out;
+}
 
-  const long window = std::max(1L, std::lround(options.windowS * rateHz));
-  const long hold = std::lround(options.holdS * rateHz);
-  std::map<int, std::vector<std::uint8_t>> failOf;
-  std::map<int, std::vector<double>> ratioOf;
-  for (int id : ids) {
-    std::vector<Vector6d>& d = residual[id];
-    const std::vector<std::uint8_t>& h = has[id];
-    // Per-channel noise of the residual, and (without calibration) its constant relative bias.
+// Per-channel noise of the residual, and (without calibration) its constant relative bias.
+ConsistencyNoise noiseOf(const Residuals& r, const ConsistencyOptions& options) {
+  ConsistencyNoise noise;
+  for (std::size_t i = 0; i < r.ids.size(); ++i) {
     Vector6d sigma, offset = Vector6d::Zero();
     for (int c = 0; c < 6; ++c) {
       std::vector<double> x;
-      for (std::size_t k = 0; k < epochs; ++k)
-        if (h[k]) x.push_back(d[k][c]);
+      for (std::size_t k = 0; k < r.epochs; ++k)
+        if (r.has[i][k]) x.push_back(r.residual[i][k][c]);
       sigma[c] = std::sqrt(robustDifferenceVariance(x));
       if (options.removeRelativeBias && !x.empty()) offset[c] = medianOf(x);
     }
+    noise.sigma[r.ids[i]] = sigma;
+    noise.offset[r.ids[i]] = offset;
+  }
+  return noise;
+}
+
+// Stuck and saturated stretches are excluded as they are.
+ConsistencyResult excludeStuckAndSaturated(const std::map<int, EpochSeries>& series, const ConsistencyOptions& options,
+                                           const ConsistencyBlock& block) {
+  ConsistencyResult result;
+  for (const auto& [id, s] : series) {
+    std::vector<std::uint8_t>& ex = result.excluded[id];
+    ex.assign(s.available.size(), 0);
+    for (const char* kind : {"stuck", "saturated"}) {
+      const std::vector<std::uint8_t>& flag = std::string(kind) == "stuck" ? s.stuck : s.saturated;
+      for (const auto& [a, b] : runsOf(flag)) {
+        for (std::size_t k = a; k <= b; ++k) ex[k] = 1;
+        if (a < block.reportFrom || a >= block.reportTo) continue;
+        const std::size_t known = std::string(kind) == "stuck" ? std::min(b, a + options.stuckMinRun - 1) : a;
+        result.faults.push_back({id, kind, a, known, b, 0.0});
+      }
+    }
+  }
+  return result;
+}
+
+void testResiduals(const Residuals& r, const ConsistencyNoise& noise, double rateHz, const ConsistencyOptions& options,
+                   const ConsistencyBlock& block, ConsistencyResult& result, WarningLog& warnings) {
+  const std::size_t epochs = r.epochs;
+  const std::vector<int>& ids = r.ids;
+  const std::size_t n = ids.size();
+  auto reported = [&](std::size_t a) { return a >= block.reportFrom && a < block.reportTo; };
+  auto epochName = [&](std::size_t k) { return std::to_string(k + block.firstEpoch); };
+  const long window = std::max(1L, std::lround(options.windowS * rateHz));
+  const long hold = std::lround(options.holdS * rateHz);
+  std::vector<std::vector<std::uint8_t>> failOf(n);
+  std::vector<std::vector<double>> ratioOf(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::vector<Vector6d>& d = r.residual[i];
+    const std::vector<std::uint8_t>& h = r.has[i];
+    const Vector6d& sigma = noise.sigma.at(ids[i]);
+    const Vector6d& offset = noise.offset.at(ids[i]);
     // Trailing window mean and the test.
-    std::vector<std::uint8_t>& fail = failOf[id];
+    std::vector<std::uint8_t>& fail = failOf[i];
     fail.assign(epochs, 0);
     std::vector<std::uint8_t> unassigned(epochs, 0);
-    std::vector<double>& ratio = ratioOf[id];
+    std::vector<double>& ratio = ratioOf[i];
     ratio.assign(epochs, 0.0);
     Vector6d sum = Vector6d::Zero(), refSum = Vector6d::Zero();
     long count = 0;
     for (std::size_t k = 0; k < epochs; ++k) {
-      if (h[k]) sum += d[k] - offset, refSum += reference[id][k], ++count;
+      if (h[k]) sum += d[k] - offset, refSum += r.reference[i][k], ++count;
       if (k >= static_cast<std::size_t>(window)) {
         const std::size_t old = k - window;
-        if (h[old]) sum -= d[old] - offset, refSum -= reference[id][old], --count;
+        if (h[old]) sum -= d[old] - offset, refSum -= r.reference[i][old], --count;
       }
       if (!h[k] || count < (window + 1) / 2) continue;
       const Vector6d mean = sum / count, ref = refSum / count;
@@ -174,8 +196,10 @@ ConsistencyResult runConsistencyTest(const std::map<int, EpochSeries>& series,
       if (worst > 1.0) (h[k] >= 3 ? fail : unassigned)[k] = 1;
     }
     for (const auto& [a, b] : runsOf(unassigned))
-      warnings.warn(kWarnUnassignedDisagreement, "IMU " + std::to_string(id) + " disagrees with the only other IMU from epoch " +
-                                                     std::to_string(a) + " to " + std::to_string(b) + ": kept (cannot tell which is faulty)");
+      if (reported(a))
+        warnings.warn(kWarnUnassignedDisagreement, "IMU " + std::to_string(ids[i]) +
+                                                       " disagrees with the only other IMU from epoch " + epochName(a) +
+                                                       " to " + epochName(b) + ": kept (cannot tell which is faulty)");
   }
   // One faulty IMU among healthy ones is what the test isolates. Where half or more of the
   // usable IMUs fail together the array itself disagrees (lever arms or scale factors under
@@ -183,24 +207,25 @@ ConsistencyResult runConsistencyTest(const std::map<int, EpochSeries>& series,
   std::vector<std::uint8_t> arrayDisagrees(epochs, 0);
   for (std::size_t k = 0; k < epochs; ++k) {
     int failing = 0, tested = 0;
-    for (int id : ids) failing += failOf[id][k], tested += has[id][k] ? 1 : 0;
+    for (std::size_t i = 0; i < n; ++i) failing += failOf[i][k], tested += r.has[i][k] ? 1 : 0;
     if (tested > 0 && 2 * failing >= tested) {
       arrayDisagrees[k] = 1;
-      for (int id : ids) failOf[id][k] = 0;
+      for (std::size_t i = 0; i < n; ++i) failOf[i][k] = 0;
     }
   }
   for (const auto& [a, b] : runsOf(arrayDisagrees))
-    warnings.warn(kWarnArrayDisagreement, "half or more of the IMUs disagree for epochs " + std::to_string(a) + ".." +
-                                              std::to_string(b) + ": none excluded");
-  for (int id : ids) {
-    const std::vector<std::uint8_t>& fail = failOf[id];
-    const std::vector<double>& ratio = ratioOf[id];
+    if (reported(a))
+      warnings.warn(kWarnArrayDisagreement,
+                    "half or more of the IMUs disagree for epochs " + epochName(a) + ".." + epochName(b) + ": none excluded");
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::vector<std::uint8_t>& fail = failOf[i];
+    const std::vector<double>& ratio = ratioOf[i];
     // A run of failures excludes the IMU from the start of its first failing window to `hold`
     // after its last failure; runs closer than that merge.
-    std::vector<std::uint8_t>& ex = result.excluded[id];
+    std::vector<std::uint8_t>& ex = result.excluded[ids[i]];
     std::vector<FaultInterval> mine;
     for (const auto& [a, b] : runsOf(fail)) {
-      FaultInterval f{id, "inconsistent", a >= static_cast<std::size_t>(window) ? a - window + 1 : 0, a,
+      FaultInterval f{ids[i], "inconsistent", a >= static_cast<std::size_t>(window) ? a - window + 1 : 0, a,
                       std::min(epochs - 1, b + static_cast<std::size_t>(hold)), 0.0};
       for (std::size_t k = a; k <= b; ++k) f.peakRatio = std::max(f.peakRatio, ratio[k]);
       if (!mine.empty() && f.onset <= mine.back().end + 1) {
@@ -212,13 +237,43 @@ ConsistencyResult runConsistencyTest(const std::map<int, EpochSeries>& series,
     }
     for (const FaultInterval& f : mine) {
       for (std::size_t k = f.onset; k <= f.end; ++k) ex[k] = 1;
-      warnings.warn(kWarnFaultExcluded, "IMU " + std::to_string(id) + " inconsistent with the array: excluded for epochs " +
-                                            std::to_string(f.onset) + ".." + std::to_string(f.end));
+      if (!reported(f.detected)) continue;
+      warnings.warn(kWarnFaultExcluded, "IMU " + std::to_string(ids[i]) + " inconsistent with the array: excluded for epochs " +
+                                            epochName(f.onset) + ".." + epochName(f.end));
       result.faults.push_back(f);
     }
   }
-  std::sort(result.faults.begin(), result.faults.end(),
-            [](const FaultInterval& a, const FaultInterval& b) { return a.onset < b.onset || (a.onset == b.onset && a.imu < b.imu); });
+}
+
+}  // namespace
+
+ConsistencyNoise estimateConsistencyNoise(const std::map<int, EpochSeries>& series,
+                                          const std::map<int, Eigen::Vector3d>& leverArm, double rateHz,
+                                          const ConsistencyOptions& options) {
+  if (series.size() < 2) return {};
+  return noiseOf(residualsAgainstOthers(series, leverArm, rateHz), options);
+}
+
+ConsistencyResult runConsistencyTest(const std::map<int, EpochSeries>& series,
+                                     const std::map<int, Eigen::Vector3d>& leverArm, double rateHz,
+                                     const ConsistencyOptions& options, WarningLog& warnings) {
+  ConsistencyResult result = excludeStuckAndSaturated(series, options, {});
+  if (series.size() >= 2) {
+    const Residuals r = residualsAgainstOthers(series, leverArm, rateHz);
+    testResiduals(r, noiseOf(r, options), rateHz, options, {}, result, warnings);
+  }
+  std::sort(result.faults.begin(), result.faults.end(), earlierFault);
+  return result;
+}
+
+ConsistencyResult runConsistencyTest(const std::map<int, EpochSeries>& series,
+                                     const std::map<int, Eigen::Vector3d>& leverArm, double rateHz,
+                                     const ConsistencyOptions& options, const ConsistencyNoise& noise,
+                                     const ConsistencyBlock& block, WarningLog& warnings) {
+  ConsistencyResult result = excludeStuckAndSaturated(series, options, block);
+  if (series.size() >= 2)
+    testResiduals(residualsAgainstOthers(series, leverArm, rateHz), noise, rateHz, options, block, result, warnings);
+  std::sort(result.faults.begin(), result.faults.end(), earlierFault);
   return result;
 }
 

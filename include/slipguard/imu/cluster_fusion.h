@@ -52,6 +52,20 @@ struct FusionResult {
   std::map<int, EpochSeries> perImu;              // the resampled inputs
   std::map<int, std::vector<std::uint8_t>> excluded;
   std::vector<FaultInterval> faults;
+  ConsistencyOptions consistency;     // as the test ran (widened without calibration)
+  ConsistencyNoise consistencyNoise;  // the test's noise per IMU
+};
+
+/// What the combination carries from one block of epochs to the next (streaming_fusion.h):
+/// each IMU's relative bias (running mean) and whether the last epoch had no IMU.
+struct FusionState {
+  struct RelativeBias {
+    std::vector<Eigen::Vector3d> bias;
+    std::vector<long> count;
+    bool inGap = false;
+  };
+  RelativeBias gyro, accel;
+  std::size_t firstEpoch = 0;  // the record's index of the block's epoch 0 (for messages)
 };
 
 class ClusterFusion {
@@ -64,9 +78,20 @@ class ClusterFusion {
   /// Reads the log, converts it with the cluster description and fuses it.
   FusionResult fuseLog(const ImuLog& log, WarningLog& warnings) const;
 
+  // The steps fuse() runs in turn, for the streaming fusion (streaming_fusion.h).
+  /// The selected IMUs that have samples (throws or warns for the others as fuse()).
+  std::map<int, std::vector<BoardSample>> chooseImus(const std::map<int, std::vector<BoardSample>>& samples,
+                                                     WarningLog& warnings) const;
+  /// Step 2 and the consistency test's noise, from r.perImu (r.imuIds set).
+  void estimateParameters(FusionResult& r) const;
+  /// Steps 3 and 4 over epochs [from, to) of r, whose epochs, perImu and parameters are set (and,
+  /// for from > 0, gyro and valid at from - 1); the test sees all of r's epochs.
+  void fuseEpochs(FusionResult& r, std::size_t from, std::size_t to, FusionState& state, WarningLog& warnings) const;
+
  private:
   void combine(FusionResult& r, const std::map<int, std::vector<Eigen::Vector3d>>& x,
-               const std::map<int, double>& weight, std::vector<Eigen::Vector3d>& out, WarningLog& warnings) const;
+               const std::map<int, double>& weight, std::size_t from, std::size_t to,
+               std::vector<Eigen::Vector3d>& out, FusionState::RelativeBias& state, WarningLog& warnings) const;
 
   ClusterDescription cluster_;
   FusionOptions options_;

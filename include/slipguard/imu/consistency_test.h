@@ -56,8 +56,35 @@ struct ConsistencyResult {
   std::vector<FaultInterval> faults;
 };
 
+/// What the test's thresholds are scaled by, per IMU and channel (gyro xyz, accel xyz): the
+/// residual's noise sigma_d and (removeRelativeBias) its constant offset, the median of d.
+struct ConsistencyNoise {
+  std::map<int, Eigen::Matrix<double, 6, 1>> sigma, offset;
+};
+
+/// Where a block of a longer record sits (the streaming fusion tests it a block at a time):
+/// epoch 0 of the series is epoch `firstEpoch` of the record (for the messages), and only the
+/// runs (faults, disagreements) that start in [reportFrom, reportTo) are warned about and
+/// listed: the others belong to the blocks before and after.
+struct ConsistencyBlock {
+  std::size_t firstEpoch = 0;
+  std::size_t reportFrom = 0, reportTo = static_cast<std::size_t>(-1);
+};
+
+/// The noise of every IMU's residual over `series` (the whole record, or a leading stretch).
+ConsistencyNoise estimateConsistencyNoise(const std::map<int, EpochSeries>& series,
+                                          const std::map<int, Eigen::Vector3d>& leverArmFromCentroid, double rateHz,
+                                          const ConsistencyOptions& options);
+
+/// The test over the whole record, its noise measured from the record itself.
 ConsistencyResult runConsistencyTest(const std::map<int, EpochSeries>& series,
                                      const std::map<int, Eigen::Vector3d>& leverArmFromCentroid,
                                      double rateHz, const ConsistencyOptions& options, WarningLog& warnings);
+
+/// The test with a given noise (estimated elsewhere), over a block of a record.
+ConsistencyResult runConsistencyTest(const std::map<int, EpochSeries>& series,
+                                     const std::map<int, Eigen::Vector3d>& leverArmFromCentroid, double rateHz,
+                                     const ConsistencyOptions& options, const ConsistencyNoise& noise,
+                                     const ConsistencyBlock& block, WarningLog& warnings);
 
 }  // namespace slipguard::imu
