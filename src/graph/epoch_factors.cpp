@@ -139,7 +139,7 @@ const ceres::LossFunction* GnssRobustLosses::activeLossOf(FactorKind kind) const
 
 std::shared_ptr<ins::ImuPreintegration> preintegrateBetween(const ImuSession& imu, const NavState& a, const NavState& b,
                                                             const ins::ImuBias& bias) {
-  return std::make_shared<ins::ImuPreintegration>(ins::preintegrate(imu.samples, a.time, b.time, bias, imu.noise));
+  return std::make_shared<ins::ImuPreintegration>(ins::preintegrate(imu.samplesOver(a.time, b.time), a.time, b.time, bias, imu.noise));
 }
 
 ceres::CostFunction* imuFactorCost(std::shared_ptr<const ins::ImuPreintegration> pre, const NavState& a, const NavState& b) {

@@ -22,7 +22,7 @@ GyroPropagation propagate(const ImuSession& imu, const Session& session, const i
   g.dR.assign(epochs.size(), Eigen::Quaterniond::Identity());
   g.b.assign(epochs.size(), Eigen::Vector3d::Zero());
   for (std::size_t k = 0; k + 1 < epochs.size(); ++k) {
-    const ins::ImuPreintegration p = ins::preintegrate(imu.samples, epochs[k].time, epochs[k + 1].time, bias, {});
+    const ins::ImuPreintegration p = ins::preintegrate(imu.samplesOver(epochs[k].time, epochs[k + 1].time), epochs[k].time, epochs[k + 1].time, bias, {});
     g.b[k] = g.dR[k] * p.deltaVelocity();
     g.dR[k + 1] = (g.dR[k] * p.deltaRotation()).normalized();
   }
@@ -94,7 +94,7 @@ ImuAlignment alignImu(const ImuSession& imu, const Session& session, const ImuAl
     if (!out.staticStart || pass == 1) break;
     Eigen::Vector3d sum = Eigen::Vector3d::Zero();
     int n = 0;
-    for (const auto& s : imu.samples) {
+    for (const auto& s : imu.samplesOver(t0, epochs[staticEnd - 1].time)) {
       if (s.t - t0 < 0.0) continue;
       if (s.t - epochs[staticEnd - 1].time > 0.0) break;
       sum += s.omega_ib_b;

@@ -44,7 +44,7 @@ AntennaPrediction predictAntenna(const SessionProblem& problem, int j, int k) {
   const Eigen::Quaterniond q = Eigen::Quaterniond(Eigen::Map<const Eigen::Vector4d>(s.attitude)).normalized();
   const ins::ImuBias bias = Eigen::Map<const ins::ImuBias>(s.bias);
   const GpsTime tk = problem.states()[static_cast<std::size_t>(k)].time;
-  const ins::ImuPreintegration pre = ins::preintegrate(imu.samples, s.time, tk, bias, imu.noise);
+  const ins::ImuPreintegration pre = ins::preintegrate(imu.samplesOver(s.time, tk), s.time, tk, bias, imu.noise);
   // Gravity at mid-interval, as the IMU factor takes it (from the prediction, not the solved k).
   const ins::PredictedState x = pre.predict(p, v, q, normalGravityEcef(p + 0.5 * (tk - s.time) * v), bias);
   AntennaPrediction out;

@@ -3,6 +3,7 @@
 #include "slipguard/core/error.h"
 #include "slipguard/graph/imu_alignment.h"
 #include "slipguard/graph/imu_session.h"
+#include "slipguard/graph/imu_stream.h"
 #include "slipguard/graph/solve_outputs.h"
 #include "slipguard/graph/window_smoother.h"
 #include "slipguard/io/atomic_file.h"
@@ -102,16 +103,13 @@ SolveRunReport runWindowSolve(const io::SolveConfig& config, WarningLog& warning
   readerOptions.continueWithoutBase = true;  // a base that stops: the rover goes on
   readerOptions.realTimeEphemerides = true;  // each epoch with the ephemerides broadcast by then
   SessionReader reader(config, warnings, readerOptions);
-  std::optional<ImuSession> imu;
-  if (!config.imu.empty()) {
-    ImuSessionOptions imuOptions;
-    imuOptions.keepGaps = true;  // the run goes on across a gap of the IMU log (the motion model)
-    imu = readImuSession(config, warnings, {}, imuOptions);
-  }
+  // The IMU read as the epochs advance (graph/imu_stream.h); its gaps do not stop the run.
+  std::optional<ImuStream> imu;
+  if (!config.imu.empty()) imu.emplace(config, warnings);
   const double interval = reader.session().interval > 0 ? reader.session().interval : 1.0;
   WindowOptions options;
   options.smoother = smootherOptions(config, interval);
-  if (imu) options.smoother.problem.imu = &*imu;
+  if (imu) options.smoother.problem.imu = &imu->session();
   options.windowSeconds = config.windowSeconds;
   options.slipRepair = config.slipRepair;
   std::unique_ptr<WindowSmoother> smoother;
@@ -162,7 +160,7 @@ SolveRunReport runWindowSolve(const io::SolveConfig& config, WarningLog& warning
   // A rover epoch after the base ended: an IMU-only state while the bridge lasts, else its SPP.
   auto process = [&](const SessionEpoch& epoch, Clock::time_point readAt) {
     if (!epoch.roverOnly) lastBase = epoch.time - epoch.baseAgeSeconds;
-    const bool imuBridges = imu && lastTime && imu->covers(*lastTime, epoch.time);  // no IMU gap since the last state
+    const bool imuBridges = imu && lastTime && imu->session().covers(*lastTime, epoch.time);  // no IMU gap since the last state
     if (epoch.roverOnly && !(imuBridges && lastGnss && epoch.time - *lastGnss <= config.maxImuBridgeSeconds)) {
       EpochSolution e;
       e.time = epoch.time;
@@ -211,7 +209,7 @@ SolveRunReport runWindowSolve(const io::SolveConfig& config, WarningLog& warning
     const double span = s.epochs.back().time - s.epochs.front().time;
     ImuAlignment a;
     try {
-      a = alignImu(*imu, s, options.smoother.problem.alignment);
+      a = alignImu(imu->session(), s, options.smoother.problem.alignment);
     } catch (const Error&) {
       return false;  // too few epochs with a velocity yet
     }
@@ -237,18 +235,23 @@ SolveRunReport runWindowSolve(const io::SolveConfig& config, WarningLog& warning
                                        std::chrono::duration<double>(epoch.time - *firstTime));
       std::this_thread::sleep_until(due);
     }
+    if (imu) imu->advanceTo(epoch.time);  // the IMU read up to just past the epoch
     const auto readAt = run.realtime ? Clock::now() : t0;
-    if (imu && (epoch.time - imu->first() < 0.0 || imu->last() - epoch.time < 0.0)) {
+    if (imu && !imu->inside(epoch.time)) {
       warnings.warn(kWarnOutsideImuSpan, "GNSS epoch " + epoch.time.toString(1) + " is outside the IMU log's span " +
-                                             imu->first().toString(1) + " to " + imu->last().toString(1) + ": not solved");
+                                             imu->first().toString(1) + " to " +
+                                             (imu->ended() ? imu->last().toString(1) : std::string("...")) + ": not solved");
       continue;
     }
     if (!smoother) {
       waiting.push_back(epoch);
       tryAlign();
-      continue;
+    } else {
+      process(epoch, readAt);
     }
-    process(epoch, readAt);
+    // Keep the IMU from the oldest state on (from the first epoch waiting for the alignment).
+    if (imu && !waiting.empty()) imu->release(waiting.front().time);
+    if (imu && smoother && smoother->oldestStateTime()) imu->release(*smoother->oldestStateTime());
   }
   const Session& session = reader.finish();
   if (!smoother && !waiting.empty()) {  // the session ended before the heading was seen: align on all of it
@@ -330,7 +333,7 @@ SolveRunReport runWindowSolve(const io::SolveConfig& config, WarningLog& warning
                          .add("solves", st.solves)
                          .add("solver_iterations", st.solverIterations)
                          .add("levenberg_marquardt_solves", st.ceresSolves)
-                         .add("imu_gaps", imu ? imu->gaps.size() : 0)
+                         .add("imu_gaps", imu ? imu->gaps() : 0)
                          .add("imu_gap_states", st.imuGapStates)
                          .add("solves_not_converged", st.solvesNotConverged)
                          .add("covariance_failures", st.covarianceFailures)

@@ -471,4 +471,9 @@ FactorResidual WindowSmoother::evaluate(const FactorRecord& record) const {
   return evaluateFactor(*problem_, record, losses_.activeLossOf(record.kind));
 }
 
+std::optional<GpsTime> WindowSmoother::oldestStateTime() const {
+  if (window_.empty()) return std::nullopt;
+  return window_.front()->state.time;
+}
+
 }  // namespace slipguard::graph

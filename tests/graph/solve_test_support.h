@@ -43,6 +43,14 @@ inline std::vector<io::PosRecord> solutionOf(const io::SolveConfig& config) {
   return io::readPosFile(config.outputDir + "/solution.pos");
 }
 
+inline std::string summaryOf(const io::SolveConfig& config) { return readFile(config.outputDir + "/summary.json"); }
+
+/// The first number after "key": in summary.json (-1 when absent).
+inline double summaryNumber(const std::string& summary, const std::string& key) {
+  const auto at = summary.find("\"" + key + "\"");
+  return at == std::string::npos ? -1.0 : std::stod(summary.substr(summary.find(':', at) + 1));
+}
+
 /// Fix rate and ENU errors against a fixed point.
 inline io::AccuracyScore scoreAgainstPoint(const std::vector<io::PosRecord>& solution, const Eigen::Vector3d& truth) {
   std::vector<io::SolutionPoint> points;

@@ -34,14 +34,6 @@ void print(const std::string& name, const io::AccuracyScore& s) {
             << " mm, v rms " << s.verticalRms * 1e3 << " mm, wrong fixes " << 100.0 * s.wrongFixRate << " %\n";
 }
 
-std::string summaryOf(const io::SolveConfig& config) { return readFile(config.outputDir + "/summary.json"); }
-
-// The first number after "key": in summary.json (-1 when absent).
-double summaryNumber(const std::string& summary, const std::string& key) {
-  const auto at = summary.find("\"" + key + "\"");
-  return at == std::string::npos ? -1.0 : std::stod(summary.substr(summary.find(':', at) + 1));
-}
-
 // With a window longer than the session nothing is marginalised: the final window is the batch
 // problem (same factors) and its float solution is the batch's float solution.
 TEST(WindowSmoother, WindowLongerThanTheSessionEqualsTheBatchFloatSolution) {

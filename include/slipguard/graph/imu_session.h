@@ -16,8 +16,15 @@
 // and an entry of `gaps`. The span is the fused samples' plus one
 // sample interval at each end (the end samples held), so an IMU log that starts with the GNSS
 // does cover its first epoch.
+//
+// The batch reads and fuses the log whole (readImuSession). The sliding window keeps only a
+// stretch of it (graph/imu_stream.h: `windowed`): there every look-up checks that the times it
+// asks for are kept and throws std::logic_error (an internal error, exit 2) where they are not,
+// so a bookkeeping bug cannot quietly integrate the wrong samples.
 #include "slipguard/core/time.h"
 #include "slipguard/core/warnings.h"
+#include "slipguard/imu/cluster_description.h"
+#include "slipguard/imu/cluster_fusion.h"
 #include "slipguard/imu/noise_model.h"
 #include "slipguard/ins/preintegration.h"
 #include "slipguard/io/progress.h"
@@ -26,6 +33,8 @@
 #include <Eigen/Core>
 
 #include <map>
+#include <optional>
+#include <string>
 #include <vector>
 
 namespace slipguard::graph {
@@ -35,6 +44,7 @@ inline constexpr const char* kWarnImuGap = "imu_gap";
 
 struct ImuSession {
   std::vector<ins::InertialSample> samples;  // the virtual IMU, body (board) frame, SI, time ordered
+  bool windowed = false;                     // samples is the stretch the window needs (ImuStream)
   ins::PreintegrationNoise noise;
   Eigen::Vector3d gyroRandomWalk = Eigen::Vector3d::Zero();   // rad/s/sqrt(s)
   Eigen::Vector3d accelRandomWalk = Eigen::Vector3d::Zero();  // m/s^2/sqrt(s)
@@ -49,6 +59,8 @@ struct ImuSession {
   GpsTime last() const { return samples.back().t; }
   std::vector<std::pair<GpsTime, GpsTime>> gaps;  // (last sample before, first after), with keepGaps
 
+  /// The samples, to preintegrate over [a, b] (windowed: throws std::logic_error unless kept).
+  const std::vector<ins::InertialSample>& samplesOver(const GpsTime& a, const GpsTime& b) const;
   /// The sample nearest to t (for the body rate of the lever-arm velocity).
   const ins::InertialSample& nearest(const GpsTime& t) const;
   /// No gap lies between a and b (a < b): the preintegration from a to b measures the motion.
@@ -66,5 +78,18 @@ struct ImuSessionOptions {
 /// (unless options.keepGaps).
 ImuSession readImuSession(const io::SolveConfig& config, WarningLog& warnings, const io::ProgressFn& progress = {},
                           const ImuSessionOptions& options = {});
+
+// The pieces readImuSession and ImuStream share.
+/// The fusion options of config (imu_select checked against the cluster).
+imu::FusionOptions fusionOptionsOf(const io::SolveConfig& config, const imu::ClusterDescription& cluster);
+/// Everything but the samples, from a fusion (the whole log's, or the leading stretch's):
+/// weights, faults, lever arm, and the noise model (imu_noise, else the Allan analysis of the
+/// fusion's longest static stretch; `where` names the stretch in the error when it has none).
+void describeImuSession(ImuSession& session, const io::SolveConfig& config, const imu::ClusterDescription& cluster,
+                        const imu::FusionResult& fusion, const std::string& where);
+/// Appends a fused sample; a gap before it longer than maxBridgedGapS is an error or (keepGaps)
+/// a counted warning and an entry of session.gaps. `previous` is the time of the sample before.
+void appendImuSample(ImuSession& session, const ins::InertialSample& sample, const std::optional<GpsTime>& previous,
+                     const ImuSessionOptions& options, WarningLog& warnings, const std::string& file);
 
 }  // namespace slipguard::graph

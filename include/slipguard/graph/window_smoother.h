@@ -124,6 +124,8 @@ class WindowSmoother {
   const WindowStatistics& statistics() const { return stats_; }
   const std::vector<WindowSlip>& slips() const { return slips_; }
   std::size_t statesInWindow() const { return window_.size(); }
+  /// The oldest state's time (the IMU samples before it are no longer needed); none when empty.
+  std::optional<GpsTime> oldestStateTime() const;
   /// Every arc so far (values as last solved, or as marginalised), its first and last epoch's
   /// time, and its fixed class: arcs of one class have differences held at integers (the class
   /// is named by its lowest arc id).
