@@ -221,7 +221,9 @@ TEST(WindowSmoother, SimDriveWithTheImuClusterBesideBatch) {
   const auto head = scoreAgainstTruth(solutionOf(config), truth);
   print("sim_drive_a window head (cluster)", head);
   EXPECT_GE(head.epochs, 350u);
-  EXPECT_GE(head.fixRate, 0.995);  // measured 100 % (99.2 % before the solve stopped at 0.1 sigma steps)
+  // Measured 99.7 %: 1 float epoch, its solve ended on the iteration budget (100 % with the IMU
+  // weights of the whole log; the window takes them from the log's first 60 s).
+  EXPECT_GE(head.fixRate, 0.995);
   EXPECT_EQ(head.wrongFixRate, 0.0);
   EXPECT_LT(head.horizontalRms, 0.0042);  // measured 3.66 mm (batch 3.40)
   EXPECT_EQ(head.bridged, 10u);     // the 2 s outage and the 8 s tunnel
@@ -309,7 +311,7 @@ TEST(WindowSmoother, ImuGapIsBridgedByTheMotionModelAndTheRunGoesOn) {
   const auto head = scoreAgainstTruth(solutionOf(config), io::readTruthCsv(dir + "/truth.csv"));
   print("sim_drive_a window head (cluster, 3 s IMU gap)", head);
   EXPECT_EQ(head.epochs, 358u);
-  EXPECT_GE(head.fixRate, 0.99);  // measured 99.7 % (1 float epoch after the gap; 100 % without it)
+  EXPECT_GE(head.fixRate, 0.99);  // measured 99.4 % (2 float epochs; 99.7 % with the IMU weights of the whole log)
   EXPECT_EQ(head.wrongFixRate, 0.0);
   EXPECT_LT(head.horizontalRms, 0.0042);  // measured 3.7 mm, as without the gap
 }

@@ -5,7 +5,8 @@
 //       from the epoch's records read to its head solution written), throughput as the ratio of
 //       the wall times, fix rates;
 //   (b) memory: data/sim_drive.yaml stretched to 10 min and to --long-minutes (120) and simulated,
-//       the window's peak resident set of both (flat: it must not grow with the session);
+//       the window's peak resident set of both (flat: it must not grow with the session),
+//       GNSS-only and with the simulated 4-IMU cluster at 100 Hz (the IMU read as it goes);
 //       and sim_drive_a with its 4-IMU cluster at 100 Hz (the latency case);
 //   (c) the same drive at 10 Hz GNSS (10 min) with a 2 s window: latency per epoch.
 // Usage: window_bench [--repeats N (3)] [--long-minutes M (120)] [--timeout S (900)] [--work DIR]
@@ -168,6 +169,24 @@ int main(int argc, char** argv) {
     std::printf("  peak memory %d min / 10 min: %.3f (flat within 20 %%: %s)\n", c.longMinutes, b.sg.maxRssMb / a.sg.maxRssMb,
                 b.sg.maxRssMb <= 1.2 * a.sg.maxRssMb ? "yes" : "NO");
     std::printf("RESULT window_peak_memory_ratio_%dmin_over_10min %.3f\n", c.longMinutes, b.sg.maxRssMb / a.sg.maxRssMb);
+    // The same drives with their simulated cluster (imu.csv: 4 IMUs at 100 Hz, 2.9 M rows in 2 h).
+    const auto imuOf = [](const Dataset& d) {
+      const fs::path s = d.rover.parent_path();
+      return Variant{"+4imu", s / "imu.csv", s / "cluster.yaml", {}};
+    };
+    if (fs::exists(imuOf(*shortRun).imu) && fs::exists(imuOf(*longRun).imu)) {
+      std::printf("  with the 4-IMU cluster:\n");
+      const WindowRow ai = runDataset(once, *shortRun, false, imuOf(*shortRun));
+      const WindowRow bi = runDataset(once, *longRun, false, imuOf(*longRun));
+      printRow(shortRun->name + "+4imu", ai, false);
+      printRow(longRun->name + "+4imu", bi, false);
+      const double ratio = bi.sg.maxRssMb / ai.sg.maxRssMb;
+      std::printf("  peak memory with the IMU %d min / 10 min: %.3f (flat within 20 %%: %s)\n", c.longMinutes, ratio,
+                  ratio <= 1.2 ? "yes" : "NO");
+      std::printf("RESULT window_peak_memory_ratio_imu_%dmin_over_10min %.3f\n", c.longMinutes, ratio);
+      std::printf("RESULT window_peak_memory_imu_10min_mb %.1f\nRESULT window_peak_memory_imu_%dmin_mb %.1f\n",
+                  ai.sg.maxRssMb, c.longMinutes, bi.sg.maxRssMb);
+    }
   }
 
   std::printf("\n(c) 10 Hz GNSS (10 min simulated drive), window_s 2 (20 states, as 20 s at 1 Hz)\n");
