@@ -224,6 +224,7 @@ SolveRunReport runWindowSolve(const io::SolveConfig& config, WarningLog& warning
   };
 
   std::optional<GpsTime> firstTime;
+  double imuStreamSeconds = 0;
   const auto wallStart = Clock::now();
   SessionEpoch epoch;
   for (;;) {
@@ -235,8 +236,13 @@ SolveRunReport runWindowSolve(const io::SolveConfig& config, WarningLog& warning
                                        std::chrono::duration<double>(epoch.time - *firstTime));
       std::this_thread::sleep_until(due);
     }
-    if (imu) imu->advanceTo(epoch.time);  // the IMU read up to just past the epoch
-    const auto readAt = run.realtime ? Clock::now() : t0;
+    // The IMU read and fused up to just past the epoch. Its rows come in between the GNSS epochs
+    // (100 Hz), so that work is not the epoch's latency: timed apart (timings.imu_stream_s).
+    const auto imuStart = Clock::now();
+    if (imu) imu->advanceTo(epoch.time);
+    const auto imuSpent = Clock::now() - imuStart;
+    imuStreamSeconds += std::chrono::duration<double>(imuSpent).count();
+    const auto readAt = run.realtime ? Clock::now() - imuSpent : t0 + imuSpent;
     if (imu && !imu->inside(epoch.time)) {
       warnings.warn(kWarnOutsideImuSpan, "GNSS epoch " + epoch.time.toString(1) + " is outside the IMU log's span " +
                                              imu->first().toString(1) + " to " +
@@ -353,6 +359,7 @@ SolveRunReport runWindowSolve(const io::SolveConfig& config, WarningLog& warning
                           .add("solve_s", st.solveSeconds)
                           .add("linearize_s", st.linearizeSeconds)
                           .add("marginalize_s", st.marginalizeSeconds)
+                          .add("imu_stream_s", imuStreamSeconds)
                           .add("total_s", since(start)))
       .add("warnings", warningCounts);
   summaryFile.stream() << j.str() << "\n";

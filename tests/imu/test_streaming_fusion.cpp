@@ -105,6 +105,12 @@ class StreamingFusion : public ::testing::Test {
     whole_ = ClusterFusion(cluster_, {}).fuseLog(log, wholeWarnings_);
     boards_ = toBoardFrame(cluster_, log, quiet_);
   }
+  StreamingClusterFusion make(double leadingS, double chunkS = 2.0) {
+    StreamingFusionOptions o;
+    o.leadingS = leadingS;
+    o.chunkS = chunkS;
+    return StreamingClusterFusion(cluster_, o, log_);
+  }
   std::string sim_, scratch_, log_;
   ClusterDescription cluster_;
   WarningLog quiet_, wholeWarnings_;
@@ -114,10 +120,7 @@ class StreamingFusion : public ::testing::Test {
 
 TEST_F(StreamingFusion, WithTheWholeLogAsLeadingStretchItEqualsTheWholeLogFusion) {
   ASSERT_GE(whole_.faults.size(), 3u);  // stuck, bias step, and the test's own
-  StreamingFusionOptions o;
-  o.leadingS = 1e6;  // the parameters of the whole log
-  o.chunkS = 0.7;
-  StreamingClusterFusion fusion(cluster_, o, log_);
+  StreamingClusterFusion fusion = make(1e6, 0.7);  // the parameters of the whole log
   WarningLog w;
   w.setSink(nullptr);
   const Difference d = compare(streamed(fusion, log_, w), whole_);
@@ -130,12 +133,10 @@ TEST_F(StreamingFusion, WithTheWholeLogAsLeadingStretchItEqualsTheWholeLogFusion
 }
 
 // With a 60 s leading stretch the parameters are the stretch's: the streamed output equals the
-// whole-log fusion run with those parameters, and is within 2 % of the fused noise of the
-// whole-log fusion with its own.
+// whole-log fusion run with those parameters, and is within a few percent of the fused noise
+// (rms) of the whole-log fusion with its own.
 TEST_F(StreamingFusion, LeadingStretchParametersGiveTheSameFusionAsOnePassWithThem) {
-  StreamingFusionOptions o;
-  o.leadingS = 60.0;
-  StreamingClusterFusion fusion(cluster_, o, log_);
+  StreamingClusterFusion fusion = make(60.0);
   WarningLog w;
   w.setSink(nullptr);
   const std::vector<ImuSample> s = streamed(fusion, log_, w);
@@ -174,9 +175,7 @@ TEST_F(StreamingFusion, LeadingStretchParametersGiveTheSameFusionAsOnePassWithTh
 }
 
 TEST_F(StreamingFusion, ALogShorterThanTheLeadingStretchIsFusedAtItsEnd) {
-  StreamingFusionOptions o;
-  o.leadingS = 60.0;
-  StreamingClusterFusion fusion(cluster_, o, log_);
+  StreamingClusterFusion fusion = make(60.0);
   WarningLog w;
   w.setSink(nullptr);
   ImuLogReader reader(log_, w);

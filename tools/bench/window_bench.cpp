@@ -83,15 +83,18 @@ WindowRow runDataset(const Context& c, const Dataset& d, bool withRtklib, const 
 }
 
 /// data/sim_drive.yaml stretched to `minutes` (solve_bench's scaling scenario) at `rateHz` GNSS,
-/// simulated once into work/NAME (kept between runs).
-std::optional<Dataset> simulated(const Context& c, int minutes, double rateHz) {
+/// simulated once into work/NAME (kept between runs). `cluster`: with sim_drive.yaml's own board
+/// (4 MPU6050 at 100 Hz) instead of the stretched scenario's single 10 Hz IMU.
+std::optional<Dataset> simulated(const Context& c, int minutes, double rateHz, bool cluster = false) {
   const fs::path source = fs::path(SLIPGUARD_SOURCE_DIR) / "data" / "sim_drive.yaml";
   if (!fs::exists(source)) return std::nullopt;
   YAML::Node root = YAML::Load(stretchedScenario(source, minutes));
   root["gnss"]["rate_hz"] = rateHz;
+  if (cluster) root["board"] = YAML::LoadFile(source.string())["board"];
   YAML::Emitter e;
   e << root;
-  const std::string name = "sim_" + std::to_string(minutes) + "min_" + fmt(rateHz, "%.0f") + "hz";
+  const std::string name =
+      "sim_" + std::to_string(minutes) + "min_" + fmt(rateHz, "%.0f") + "hz" + (cluster ? "_cluster" : "");
   const fs::path dir = c.env.work / name, sim = dir / "sim", scenario = dir / "scenario.yaml";
   fs::create_directories(dir);
   const std::string text = std::string(e.c_str()) + "\n";
@@ -169,24 +172,28 @@ int main(int argc, char** argv) {
     std::printf("  peak memory %d min / 10 min: %.3f (flat within 20 %%: %s)\n", c.longMinutes, b.sg.maxRssMb / a.sg.maxRssMb,
                 b.sg.maxRssMb <= 1.2 * a.sg.maxRssMb ? "yes" : "NO");
     std::printf("RESULT window_peak_memory_ratio_%dmin_over_10min %.3f\n", c.longMinutes, b.sg.maxRssMb / a.sg.maxRssMb);
-    // The same drives with their simulated cluster (imu.csv: 4 IMUs at 100 Hz, 2.9 M rows in 2 h).
+  }
+
+  // The same with the IMU: the 4-IMU cluster at 100 Hz (2.9 M rows in 2 h), read as it goes.
+  std::printf("\n(b) memory with the 4-IMU cluster at 100 Hz: 10 min vs %d min\n", c.longMinutes);
+  const auto shortImu = simulated(c, 10, 1.0, true), longImu = simulated(c, c.longMinutes, 1.0, true);
+  if (shortImu && longImu) {
+    Context once = c;
+    once.repeats = 1;
     const auto imuOf = [](const Dataset& d) {
       const fs::path s = d.rover.parent_path();
       return Variant{"+4imu", s / "imu.csv", s / "cluster.yaml", {}};
     };
-    if (fs::exists(imuOf(*shortRun).imu) && fs::exists(imuOf(*longRun).imu)) {
-      std::printf("  with the 4-IMU cluster:\n");
-      const WindowRow ai = runDataset(once, *shortRun, false, imuOf(*shortRun));
-      const WindowRow bi = runDataset(once, *longRun, false, imuOf(*longRun));
-      printRow(shortRun->name + "+4imu", ai, false);
-      printRow(longRun->name + "+4imu", bi, false);
-      const double ratio = bi.sg.maxRssMb / ai.sg.maxRssMb;
-      std::printf("  peak memory with the IMU %d min / 10 min: %.3f (flat within 20 %%: %s)\n", c.longMinutes, ratio,
-                  ratio <= 1.2 ? "yes" : "NO");
-      std::printf("RESULT window_peak_memory_ratio_imu_%dmin_over_10min %.3f\n", c.longMinutes, ratio);
-      std::printf("RESULT window_peak_memory_imu_10min_mb %.1f\nRESULT window_peak_memory_imu_%dmin_mb %.1f\n",
-                  ai.sg.maxRssMb, c.longMinutes, bi.sg.maxRssMb);
-    }
+    const WindowRow a = runDataset(once, *shortImu, false, imuOf(*shortImu));
+    const WindowRow b = runDataset(once, *longImu, false, imuOf(*longImu));
+    printRow(shortImu->name + "+4imu", a, false);
+    printRow(longImu->name + "+4imu", b, false);
+    const double ratio = b.sg.maxRssMb / a.sg.maxRssMb;
+    std::printf("  peak memory with the IMU %d min / 10 min: %.3f (flat within 20 %%: %s)\n", c.longMinutes, ratio,
+                ratio <= 1.2 ? "yes" : "NO");
+    std::printf("RESULT window_peak_memory_ratio_imu_%dmin_over_10min %.3f\n", c.longMinutes, ratio);
+    std::printf("RESULT window_peak_memory_imu_10min_mb %.1f\nRESULT window_peak_memory_imu_%dmin_mb %.1f\n", a.sg.maxRssMb,
+                c.longMinutes, b.sg.maxRssMb);
   }
 
   std::printf("\n(c) 10 Hz GNSS (10 min simulated drive), window_s 2 (20 states, as 20 s at 1 Hz)\n");

@@ -13,6 +13,9 @@
 // stream is ready once the stretch is read: the first answer waits for it (a real-time receiver
 // waits for its IMU noise calibration the same way).
 //
+// An epoch's fused samples are settled 0.3 s of rows after it (streaming_fusion.h): in real time
+// the head answer would wait that long for its IMU.
+//
 // Span: first() is known at once; the end only when the log ends (ended(), last()). Gaps as in
 // readImuSession with keepGaps: warned, counted, an entry of session().gaps while kept.
 #include "slipguard/core/warnings.h"
