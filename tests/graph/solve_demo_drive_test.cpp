@@ -88,20 +88,23 @@ TEST(SolveDemoDrive, SmootherWithAndWithoutImuFixesWhereRtklibDoesNot) {
   }
   EXPECT_EQ(cluster.slips.repairedExact, cluster.slips.injected);
   // The window's head solution (each epoch as it came in): measured 289 of 289 fixed, none wrong,
-  // 2.5 / 3.1 mm, the 12 gap epochs on the IMU, every slip while tracking repaired exactly, and 74
-  // of the 98 re-acquisitions (the batch 80).
+  // 2.4 / 3.3 mm (2.5 / 3.1 with the whole log's IMU weights; the window takes the first 60 s'),
+  // the 12 gap epochs on the IMU, every slip while tracking repaired exactly, and 74 of the 98
+  // re-acquisitions (the batch 80).
   EXPECT_EQ(window.score.epochs, 289u);
   EXPECT_GE(window.score.fixRate, 0.996);  // at most one float epoch
   EXPECT_EQ(window.score.wrongFixRate, 0.0);
   EXPECT_LT(window.score.horizontalRms, 0.0030);
   EXPECT_LT(window.score.verticalRms, 0.0040);
   EXPECT_EQ(window.score.bridged, 12u);
-  EXPECT_LT(window.score.bridgedHorizontalRms, 0.10);  // measured 70 mm: forward only (the batch 4.6 mm)
+  EXPECT_LT(window.score.bridgedHorizontalRms, 0.10);  // measured 61 mm: forward only (the batch 4.6 mm)
   EXPECT_EQ(window.slips.detected, window.slips.injected);
   EXPECT_EQ(window.slips.repairedExact, window.slips.injected);
   EXPECT_EQ(window.slips.falseAlarms, 0u);
   std::size_t reacquiredExact = 0;
   for (const auto& o : window.slips.byOutage) reacquiredExact += o.repairedExact;
+  std::cout << "window: re-acquisitions repaired exactly " << reacquiredExact << ", gap epochs h rms "
+            << window.score.bridgedHorizontalRms * 1e3 << " mm\n";
   EXPECT_GE(reacquiredExact, 72u);  // measured 74
 
   // RTKLIB with the demo's own data/rtklib_rtk.conf (G+E+C) and its combined copy, as tools/demo.sh
