@@ -5,7 +5,8 @@
 //       from the epoch's records read to its head solution written), throughput as the ratio of
 //       the wall times, fix rates;
 //   (b) memory: data/sim_drive.yaml stretched to 10 min and to --long-minutes (120) and simulated,
-//       the window's peak resident set of both (flat: it must not grow with the session);
+//       the window's peak resident set of both (flat: it must not grow with the session),
+//       GNSS-only and with the simulated 4-IMU cluster at 100 Hz (the IMU read as it goes);
 //       and sim_drive_a with its 4-IMU cluster at 100 Hz (the latency case);
 //   (c) the same drive at 10 Hz GNSS (10 min) with a 2 s window: latency per epoch.
 // Usage: window_bench [--repeats N (3)] [--long-minutes M (120)] [--timeout S (900)] [--work DIR]
@@ -82,15 +83,18 @@ WindowRow runDataset(const Context& c, const Dataset& d, bool withRtklib, const 
 }
 
 /// data/sim_drive.yaml stretched to `minutes` (solve_bench's scaling scenario) at `rateHz` GNSS,
-/// simulated once into work/NAME (kept between runs).
-std::optional<Dataset> simulated(const Context& c, int minutes, double rateHz) {
+/// simulated once into work/NAME (kept between runs). `cluster`: with sim_drive.yaml's own board
+/// (4 MPU6050 at 100 Hz) instead of the stretched scenario's single 10 Hz IMU.
+std::optional<Dataset> simulated(const Context& c, int minutes, double rateHz, bool cluster = false) {
   const fs::path source = fs::path(SLIPGUARD_SOURCE_DIR) / "data" / "sim_drive.yaml";
   if (!fs::exists(source)) return std::nullopt;
   YAML::Node root = YAML::Load(stretchedScenario(source, minutes));
   root["gnss"]["rate_hz"] = rateHz;
+  if (cluster) root["board"] = YAML::LoadFile(source.string())["board"];
   YAML::Emitter e;
   e << root;
-  const std::string name = "sim_" + std::to_string(minutes) + "min_" + fmt(rateHz, "%.0f") + "hz";
+  const std::string name =
+      "sim_" + std::to_string(minutes) + "min_" + fmt(rateHz, "%.0f") + "hz" + (cluster ? "_cluster" : "");
   const fs::path dir = c.env.work / name, sim = dir / "sim", scenario = dir / "scenario.yaml";
   fs::create_directories(dir);
   const std::string text = std::string(e.c_str()) + "\n";
@@ -168,6 +172,28 @@ int main(int argc, char** argv) {
     std::printf("  peak memory %d min / 10 min: %.3f (flat within 20 %%: %s)\n", c.longMinutes, b.sg.maxRssMb / a.sg.maxRssMb,
                 b.sg.maxRssMb <= 1.2 * a.sg.maxRssMb ? "yes" : "NO");
     std::printf("RESULT window_peak_memory_ratio_%dmin_over_10min %.3f\n", c.longMinutes, b.sg.maxRssMb / a.sg.maxRssMb);
+  }
+
+  // The same with the IMU: the 4-IMU cluster at 100 Hz (2.9 M rows in 2 h), read as it goes.
+  std::printf("\n(b) memory with the 4-IMU cluster at 100 Hz: 10 min vs %d min\n", c.longMinutes);
+  const auto shortImu = simulated(c, 10, 1.0, true), longImu = simulated(c, c.longMinutes, 1.0, true);
+  if (shortImu && longImu) {
+    Context once = c;
+    once.repeats = 1;
+    const auto imuOf = [](const Dataset& d) {
+      const fs::path s = d.rover.parent_path();
+      return Variant{"+4imu", s / "imu.csv", s / "cluster.yaml", {}};
+    };
+    const WindowRow a = runDataset(once, *shortImu, false, imuOf(*shortImu));
+    const WindowRow b = runDataset(once, *longImu, false, imuOf(*longImu));
+    printRow(shortImu->name + "+4imu", a, false);
+    printRow(longImu->name + "+4imu", b, false);
+    const double ratio = b.sg.maxRssMb / a.sg.maxRssMb;
+    std::printf("  peak memory with the IMU %d min / 10 min: %.3f (flat within 20 %%: %s)\n", c.longMinutes, ratio,
+                ratio <= 1.2 ? "yes" : "NO");
+    std::printf("RESULT window_peak_memory_ratio_imu_%dmin_over_10min %.3f\n", c.longMinutes, ratio);
+    std::printf("RESULT window_peak_memory_imu_10min_mb %.1f\nRESULT window_peak_memory_imu_%dmin_mb %.1f\n", a.sg.maxRssMb,
+                c.longMinutes, b.sg.maxRssMb);
   }
 
   std::printf("\n(c) 10 Hz GNSS (10 min simulated drive), window_s 2 (20 states, as 20 s at 1 Hz)\n");
