@@ -10,9 +10,9 @@
 // pivot), which takes its float jump rounded, an arbitrary choice no DD can see -- the repaired
 // ambiguities are continuous in every DD; the pivot's own integer is as good as the code.
 //
-// Validation (resolveArcJumps): the jumps with sigma <= maxSigma go jointly to LAMBDA with the
-// ratio test and the bootstrapping success rate (gnss/ambiguity_resolution.h), wide lane first
-// for the two bands of one satellite breaking at one epoch, partial fixing for the rest: what
+// Validation (resolveArcJumps, per time block of jumps: resolveArcJumpBlocks): the jumps with
+// sigma <= maxSigma go jointly to LAMBDA with the ratio test and the bootstrapping success rate
+// (gnss/ambiguity_resolution.h), wide lane first for the two bands of one satellite breaking at one epoch, partial fixing for the rest: what
 // validates gets its integer; the others stay float (new arcs, fixed later on their own).
 // The ratio test only compares the best integers with the second best; the jumps of one epoch
 // must also fit their integers: (J - k)^T Q^-1 (J - k) within the chi-square quantile of their
