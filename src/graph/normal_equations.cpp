@@ -130,4 +130,19 @@ void applyStep(const ceres::Problem& problem, const BlockLayout& layout, const E
   }
 }
 
+std::vector<double> valuesOf(const ceres::Problem& problem, const std::vector<double*>& blocks) {
+  std::vector<double> values;
+  for (double* b : blocks) values.insert(values.end(), b, b + problem.ParameterBlockSize(b));
+  return values;
+}
+
+void restore(const ceres::Problem& problem, const std::vector<double*>& blocks, const std::vector<double>& values) {
+  auto at = values.begin();
+  for (double* b : blocks) {
+    const int n = problem.ParameterBlockSize(b);
+    std::copy(at, at + n, b);
+    at += n;
+  }
+}
+
 }  // namespace slipguard::graph

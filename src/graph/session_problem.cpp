@@ -1,5 +1,10 @@
 #include "slipguard/graph/session_problem.h"
 
+#include "slipguard/graph/sparse_covariance.h"
+#include "slipguard/graph/sparse_gauss_newton.h"
+
+#include <chrono>
+
 #include "factors/antenna_lever_arm.h"
 #include "factors/dd_ambiguity_hold_factor.h"
 #include "slipguard/core/error.h"
@@ -260,6 +265,19 @@ ceres::Solver::Options SessionProblem::solverOptions(int maxIterations) {
 }
 
 ceres::Solver::Summary SessionProblem::solve(int maxIterations, const io::ProgressFn& progress, const std::string& stage) {
+  const auto start = std::chrono::steady_clock::now();
+  const GaussNewtonRun gn = sparseGaussNewton(*problem_, timeOrder(*this, 0), options_.settledCostChange, maxIterations);
+  if (progress) progress(stage, static_cast<std::size_t>(gn.iterations), static_cast<std::size_t>(maxIterations));
+  if (gn.settled) {
+    ceres::Solver::Summary summary;
+    summary.termination_type = ceres::USER_SUCCESS;
+    summary.iterations.resize(static_cast<std::size_t>(gn.iterations));
+    summary.initial_cost = gn.initialCost;
+    summary.final_cost = gn.finalCost;
+    summary.message = "Gauss-Newton on the sparse normal equations settled";
+    summary.total_time_in_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    return summary;
+  }
   ceres::Solver::Options o = solverOptions(maxIterations);
   IterationProgress callback(progress, stage, maxIterations);
   if (progress) o.callbacks.push_back(&callback);
@@ -267,6 +285,13 @@ ceres::Solver::Summary SessionProblem::solve(int maxIterations, const io::Progre
   o.callbacks.push_back(&settled);
   ceres::Solver::Summary summary;
   ceres::Solve(o, problem_.get(), &summary);
+  // Levenberg-Marquardt from where Gauss-Newton handed over: both counted.
+  summary.total_time_in_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (gn.iterations > 0) {
+    summary.initial_cost = gn.initialCost;
+    summary.iterations.insert(summary.iterations.begin(), static_cast<std::size_t>(gn.iterations), ceres::IterationSummary());
+    summary.message = std::to_string(gn.iterations) + " Gauss-Newton steps, then " + summary.message;
+  }
   return summary;
 }
 

@@ -47,18 +47,20 @@ class BlockAccumulator {
 
 }  // namespace
 
-SparseCovariance::SparseCovariance(const ceres::Problem& problem, const std::vector<double*>& order) {
+SparseNormalEquations sparseNormalEquations(const ceres::Problem& problem, const std::vector<double*>& order) {
+  SparseNormalEquations out;
   std::unordered_map<const double*, int> blockIndex;
   std::vector<Eigen::Index> first;
   Eigen::Index size = 0;
   for (double* b : order) {
     if (!blockIndex.emplace(b, static_cast<int>(first.size())).second)
-      throw Error("sparse covariance: a parameter block is listed twice");
+      throw Error("sparse normal equations: a parameter block is listed twice");
     const int width = problem.ParameterBlockTangentSize(b);
-    column_[b] = {size, width};
+    out.column[b] = {size, width};
     first.push_back(size);
     size += width;
   }
+  out.g = Eigen::VectorXd::Zero(size);
   BlockAccumulator H;
   std::vector<ceres::ResidualBlockId> ids;
   problem.GetResidualBlocks(&ids);
@@ -79,7 +81,7 @@ SparseCovariance::SparseCovariance(const ceres::Problem& problem, const std::vec
         continue;
       }
       const auto it = blockIndex.find(b);
-      if (it == blockIndex.end()) throw Error("sparse covariance: a residual block touches a block not in the order");
+      if (it == blockIndex.end()) throw Error("sparse normal equations: a residual block touches a block not in the order");
       at.push_back(it->second);
       width.push_back(problem.ParameterBlockTangentSize(b));
       need += static_cast<std::size_t>(rows * width.back());
@@ -91,17 +93,28 @@ SparseCovariance::SparseCovariance(const ceres::Problem& problem, const std::vec
       if (at[k] >= 0) pointers[k] = next, next += rows * width[k];
     double cost = 0.0;
     if (!problem.EvaluateResidualBlock(id, true, &cost, scratch.data(), pointers.data()))
-      throw Error("sparse covariance: a residual block could not be evaluated at the current values");
+      throw Error("sparse normal equations: a residual block could not be evaluated at the current values");
+    out.cost += cost;
+    const Eigen::Map<const Eigen::VectorXd> residuals(scratch.data(), rows);
     for (std::size_t a = 0; a < touched.size(); ++a) {
       if (at[a] < 0) continue;
+      const Eigen::Map<const RowMajor> ja(pointers[a], rows, width[a]);
+      out.g.segment(first[static_cast<std::size_t>(at[a])], width[a]).noalias() += ja.transpose() * residuals;
       for (std::size_t b = 0; b < touched.size(); ++b) {
         if (at[b] < 0 || at[b] < at[a] || (at[b] == at[a] && b != a)) continue;  // each pair once, upper
-        const Eigen::Map<const RowMajor> ja(pointers[a], rows, width[a]), jb(pointers[b], rows, width[b]);
+        const Eigen::Map<const RowMajor> jb(pointers[b], rows, width[b]);
         H.add(at[a], at[b], ja, jb);
       }
     }
   }
-  inverse_ = std::make_unique<SelectedInverse>(H.upperTriangle(first, size));
+  out.H = H.upperTriangle(first, size);
+  return out;
+}
+
+SparseCovariance::SparseCovariance(const ceres::Problem& problem, const std::vector<double*>& order) {
+  SparseNormalEquations ne = sparseNormalEquations(problem, order);
+  column_ = std::move(ne.column);
+  inverse_ = std::make_unique<SelectedInverse>(ne.H);
 }
 
 Eigen::MatrixXd SparseCovariance::matrix(const std::vector<const double*>& blocks) const {

@@ -215,26 +215,6 @@ Eigen::Vector3d WindowSmoother::bodyRateOf(const Slot& slot) const {
          Eigen::Map<const ins::ImuBias>(slot.state.bias).head<3>();
 }
 
-namespace {
-
-// The blocks' values one after another (restore() puts them back).
-std::vector<double> valuesOf(const ceres::Problem& problem, const std::vector<double*>& blocks) {
-  std::vector<double> values;
-  for (double* b : blocks) values.insert(values.end(), b, b + problem.ParameterBlockSize(b));
-  return values;
-}
-
-void restore(const ceres::Problem& problem, const std::vector<double*>& blocks, const std::vector<double>& values) {
-  auto at = values.begin();
-  for (double* b : blocks) {
-    const int n = problem.ParameterBlockSize(b);
-    std::copy(at, at + n, b);
-    at += n;
-  }
-}
-
-}  // namespace
-
 std::vector<double*> WindowSmoother::windowBlocks() const {
   std::vector<double*> blocks;
   for (const auto& slot : window_) {

@@ -64,4 +64,8 @@ NormalEquations normalEquations(const ceres::Problem& problem, const BlockLayout
 /// x <- x ⊞ step over the layout's blocks (their manifolds' Plus, or +).
 void applyStep(const ceres::Problem& problem, const BlockLayout& layout, const Eigen::VectorXd& step);
 
+/// The blocks' values one after another (restore() puts them back).
+std::vector<double> valuesOf(const ceres::Problem& problem, const std::vector<double*>& blocks);
+void restore(const ceres::Problem& problem, const std::vector<double*>& blocks, const std::vector<double>& values);
+
 }  // namespace slipguard::graph
