@@ -98,7 +98,7 @@ AmbiguityFixing resolveBatchAmbiguities(SessionProblem& problem, const gnss::Amb
     for (const std::size_t k : block)
       for (const int arc : {out.dds[k].arc, out.dds[k].refArc}) keepUntil[arc] = std::max(keepUntil[arc], lastStart);
   }
-  const SparseCovariance covariance(problem.problem(), timeOrder(problem, 0, keepUntil));
+  const SparseCovariance covariance(problem.problem(), timeOrder(problem, keepUntil));
   if (!covariance.ok()) {
     out.reason = "the ambiguity covariance could not be computed (rank-deficient problem)";
     return out;

@@ -31,7 +31,7 @@ std::optional<std::vector<Eigen::MatrixXd>> estimateArcJumps(SessionProblem& pro
     for (const std::size_t k : block)
       for (const int arc : {jumps[k].before, jumps[k].after}) keepUntil[arc] = std::max(keepUntil[arc], last);
   }
-  const SparseCovariance covariance(problem.problem(), timeOrder(problem, 0, keepUntil));
+  const SparseCovariance covariance(problem.problem(), timeOrder(problem, keepUntil));
   for (const auto& block : blocks) {
     std::map<int, Eigen::Index> index;
     std::vector<const double*> arcBlocks;

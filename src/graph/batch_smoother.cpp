@@ -4,7 +4,6 @@
 
 #include <chrono>
 #include <cmath>
-#include <memory>
 #include <set>
 
 namespace slipguard::graph {
@@ -32,17 +31,17 @@ SolverStage runStage(SessionProblem& problem, const std::string& name, int maxIt
 // factor banded (a hold joins an arc to its reference arc, which may be far away in time).
 bool marginalCovariances(SessionProblem& problem, const std::set<int>& fixedArcs, std::vector<EpochSolution>& epochs) {
   for (const int arc : fixedArcs) problem.problem().SetParameterBlockConstant(problem.ambiguity(arc));
-  const auto covariance = std::make_unique<SparseCovariance>(problem.problem(), timeOrder(problem, 0));
+  const SparseCovariance covariance(problem.problem(), timeOrder(problem));
   for (const int arc : fixedArcs) problem.problem().SetParameterBlockVariable(problem.ambiguity(arc));
-  if (!covariance->ok()) return false;
+  if (!covariance.ok()) return false;
   for (std::size_t k = 0; k < epochs.size(); ++k) {
     NavState& s = problem.states()[k];
-    epochs[k].positionCovariance = covariance->block(s.position, s.position);
+    epochs[k].positionCovariance = covariance.block(s.position, s.position);
     if (!problem.hasImu()) continue;
     // EigenQuaternionManifold's tangent is half the rotation vector (Plus multiplies by
     // [cos|d|, sin|d| d/|d|], a rotation by 2|d|): the rotation's covariance is four times it.
-    epochs[k].attitudeCovariance = 4.0 * covariance->block(s.attitude, s.attitude);
-    epochs[k].biasCovariance = covariance->block(s.bias, s.bias);
+    epochs[k].attitudeCovariance = 4.0 * covariance.block(s.attitude, s.attitude);
+    epochs[k].biasCovariance = covariance.block(s.bias, s.bias);
   }
   return true;
 }

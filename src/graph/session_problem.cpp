@@ -266,7 +266,7 @@ ceres::Solver::Options SessionProblem::solverOptions(int maxIterations) {
 
 ceres::Solver::Summary SessionProblem::solve(int maxIterations, const io::ProgressFn& progress, const std::string& stage) {
   const auto start = std::chrono::steady_clock::now();
-  const GaussNewtonRun gn = sparseGaussNewton(*problem_, timeOrder(*this, 0), options_.settledCostChange, maxIterations);
+  const GaussNewtonRun gn = sparseGaussNewton(*problem_, timeOrder(*this), options_.settledCostChange, maxIterations);
   if (progress) progress(stage, static_cast<std::size_t>(gn.iterations), static_cast<std::size_t>(maxIterations));
   if (gn.settled) {
     ceres::Solver::Summary summary;

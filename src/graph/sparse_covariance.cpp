@@ -149,13 +149,14 @@ Eigen::MatrixXd SparseCovariance::block(const double* a, const double* b) const 
   return C.block(0, na, na, C.cols() - na);
 }
 
-std::vector<double*> timeOrder(SessionProblem& problem, int marginEpochs, const std::map<int, int>& keepUntil) {
+std::vector<double*> timeOrder(SessionProblem& problem, const std::map<int, int>& keepUntil) {
   ceres::Problem& p = problem.problem();
   std::vector<std::vector<double*>> arcsDue(problem.states().size());
   for (std::size_t i = 0; i < problem.arcs().size(); ++i) {
     const AmbiguityArc& arc = problem.arcs()[static_cast<int>(i)];
-    int due = std::min(arc.lastEpoch + marginEpochs, static_cast<int>(problem.states().size()) - 1);
+    int due = arc.lastEpoch;
     if (const auto it = keepUntil.find(static_cast<int>(i)); it != keepUntil.end()) due = std::max(due, it->second);
+    due = std::min(due, static_cast<int>(problem.states().size()) - 1);
     arcsDue[static_cast<std::size_t>(std::max(due, 0))].push_back(problem.ambiguity(static_cast<int>(i)));
   }
   std::vector<double*> order;

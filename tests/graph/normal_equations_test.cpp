@@ -60,22 +60,16 @@ TEST(NormalEquations, GaussNewtonStepsThroughTheManifold) {
   // Ceres' minimum, then Gauss-Newton on these equations from 2 cm and 0.6 deg beside it (the
   // window's regime): back to the same minimum, the attitude a unit quaternion throughout.
   Fixture g(false);
-  ceres::Solver::Options o;
-  o.function_tolerance = o.parameter_tolerance = o.gradient_tolerance = 1e-16;
-  ceres::Solver::Summary s;
-  ceres::Solve(o, &g.problem, &s);
+  const double minimum = test_problems::solveToTheMinimum(g);
   Fixture f(false);
-  for (int k = 0; k < 3; ++k) f.p[k] = g.p[k] + 0.02, f.b1[k] = g.b1[k] - 0.02, f.b2[k] = g.b2[k] + 0.01;
-  const Eigen::Quaterniond turned = Eigen::Quaterniond(g.q[3], g.q[0], g.q[1], g.q[2]) *
-                                    Eigen::Quaterniond(Eigen::AngleAxisd(0.01, Eigen::Vector3d::UnitZ()));
-  f.q[0] = turned.x(), f.q[1] = turned.y(), f.q[2] = turned.z(), f.q[3] = turned.w();
+  test_problems::placeBeside(g, f);
   const BlockLayout layout(f.problem, {f.p, f.q, f.b1, f.b2});
   for (int i = 0; i < 8; ++i) {
     const NormalEquations ne = normalEquations(f.problem, layout);
     applyStep(f.problem, layout, -ne.H.llt().solve(ne.g));
   }
   EXPECT_NEAR(Eigen::Vector4d(f.q[0], f.q[1], f.q[2], f.q[3]).norm(), 1.0, 1e-14);
-  EXPECT_NEAR(normalEquations(f.problem, layout).cost, s.final_cost, 1e-12 * s.final_cost);
+  EXPECT_NEAR(normalEquations(f.problem, layout).cost, minimum, 1e-12 * minimum);
   for (int k = 0; k < 3; ++k) {
     EXPECT_NEAR(f.p[k], g.p[k], 1e-9);
     EXPECT_NEAR(f.b1[k], g.b1[k], 1e-9);

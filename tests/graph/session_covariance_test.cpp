@@ -62,7 +62,10 @@ void expectSameAsCeres(graph::SessionProblem& problem, int margin) {
   ceres::Covariance reference(o);
   ASSERT_TRUE(reference.Compute(pairs, &problem.problem()));
 
-  const graph::SparseCovariance covariance(problem.problem(), graph::timeOrder(problem, margin));
+  std::map<int, int> keepUntil;  // every arc kept `margin` epochs past its end
+  for (std::size_t i = 0; i < problem.arcs().size(); ++i)
+    keepUntil[static_cast<int>(i)] = problem.arcs()[static_cast<int>(i)].lastEpoch + margin;
+  const graph::SparseCovariance covariance(problem.problem(), graph::timeOrder(problem, keepUntil));
   ASSERT_TRUE(covariance.ok());
   double worstState = 0;
   for (const double* b : wanted) {
@@ -104,8 +107,8 @@ TEST(SessionCovariance, NagoyaGnssOnlyEqualsCeresCovariance) {
   const auto shorter = solvedFloat("rover: " + dir + "/rover.obs\nbase: " + dir + "/base.obs\nnav: [" + dir +
                                        "/base.nav]\nbase_position_llh: [35.134707705, 136.977577939, 104.853]\nsystems: [G, E, C, J]\n",
                                    "nagoya_short", 30);
-  const graph::SparseCovariance a(shorter->problem->problem(), graph::timeOrder(*shorter->problem, 0));
-  const graph::SparseCovariance b(s->problem->problem(), graph::timeOrder(*s->problem, 0));
+  const graph::SparseCovariance a(shorter->problem->problem(), graph::timeOrder(*shorter->problem));
+  const graph::SparseCovariance b(s->problem->problem(), graph::timeOrder(*s->problem));
   EXPECT_LT(static_cast<double>(b.patternSize()) / static_cast<double>(a.patternSize()), 2.0 * 1.15);
 }
 

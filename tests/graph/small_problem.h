@@ -89,4 +89,22 @@ struct Fixture {
   }
 };
 
+/// Ceres' minimum of `f`, to the last digit (tolerances 1e-16); returns its cost.
+inline double solveToTheMinimum(Fixture& f) {
+  ceres::Solver::Options o;
+  o.function_tolerance = o.parameter_tolerance = o.gradient_tolerance = 1e-16;
+  ceres::Solver::Summary s;
+  ceres::Solve(o, &f.problem, &s);
+  return s.final_cost;
+}
+
+/// `to` set beside `from` (the window's regime): p 2 cm, b1 -2 cm, b2 1 cm on every axis, the
+/// attitude turned 0.01 rad about its z axis.
+inline void placeBeside(const Fixture& from, Fixture& to) {
+  for (int k = 0; k < 3; ++k) to.p[k] = from.p[k] + 0.02, to.b1[k] = from.b1[k] - 0.02, to.b2[k] = from.b2[k] + 0.01;
+  const Eigen::Quaterniond turned = Eigen::Quaterniond(from.q[3], from.q[0], from.q[1], from.q[2]) *
+                                    Eigen::Quaterniond(Eigen::AngleAxisd(0.01, Eigen::Vector3d::UnitZ()));
+  to.q[0] = turned.x(), to.q[1] = turned.y(), to.q[2] = turned.z(), to.q[3] = turned.w();
+}
+
 }  // namespace slipguard::graph::test_problems

@@ -15,25 +15,20 @@ using test_problems::Fixture;
 
 TEST(SparseGaussNewton, ReachesCeresMinimumThroughTheManifold) {
   Fixture reference(false);
-  ceres::Solver::Options o;
-  o.function_tolerance = o.parameter_tolerance = o.gradient_tolerance = 1e-16;
-  ceres::Solver::Summary s;
-  ceres::Solve(o, &reference.problem, &s);
+  const double minimum = test_problems::solveToTheMinimum(reference);
   for (const bool reversed : {false, true}) {
     Fixture f(false);
-    std::copy(reference.p, reference.p + 3, f.p);
-    std::copy(reference.q, reference.q + 4, f.q);
-    f.p[0] += 0.02, f.p[2] -= 0.01;
-    const Eigen::Quaterniond turned = Eigen::Quaterniond(f.q[3], f.q[0], f.q[1], f.q[2]) *
-                                      Eigen::Quaterniond(Eigen::AngleAxisd(0.01, Eigen::Vector3d::UnitZ()));
-    f.q[0] = turned.x(), f.q[1] = turned.y(), f.q[2] = turned.z(), f.q[3] = turned.w();
+    test_problems::placeBeside(reference, f);
     const std::vector<double*> order = reversed ? std::vector<double*>{f.b2, f.b1, f.q, f.p} : std::vector<double*>{f.p, f.q, f.b1, f.b2};
     const GaussNewtonRun run = sparseGaussNewton(f.problem, order, 1e-14, 50);
     EXPECT_TRUE(run.settled);
     EXPECT_FALSE(run.handedOver);
-    EXPECT_GT(run.initialCost, s.final_cost);
-    EXPECT_NEAR(run.finalCost, s.final_cost, 1e-9 * s.final_cost);
-    for (int k = 0; k < 3; ++k) EXPECT_NEAR(f.p[k], reference.p[k], 1e-8);
+    EXPECT_GT(run.initialCost, minimum);
+    EXPECT_NEAR(run.finalCost, minimum, 1e-9 * minimum);
+    for (int k = 0; k < 3; ++k) {
+      EXPECT_NEAR(f.p[k], reference.p[k], 1e-8);
+      EXPECT_NEAR(f.b1[k], reference.b1[k], 1e-8);
+    }
     for (int k = 0; k < 4; ++k) EXPECT_NEAR(f.q[k], reference.q[k], 1e-8);
     EXPECT_NEAR(Eigen::Map<const Eigen::Vector4d>(f.q).norm(), 1.0, 1e-12);
   }

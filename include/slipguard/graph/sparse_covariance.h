@@ -59,12 +59,11 @@ class SparseCovariance {
 };
 
 /// The elimination order for a SessionProblem that keeps the factor a band in time: epoch by
-/// epoch its state's blocks, and each arc after the state `marginEpochs` past its last epoch
-/// (at the end of its life, so it is not coupled to every later state; the margin keeps the arcs
-/// that a slip or a gap separates on one pattern, so the jumps between them need no solve), or
-/// after the state of `keepUntil[arc]` if that is later (arcs whose covariance with each other
-/// is wanted all stay past the last start among them: then every pair of them is on the
-/// pattern). Constant blocks are left out.
-std::vector<double*> timeOrder(SessionProblem& problem, int marginEpochs, const std::map<int, int>& keepUntil = {});
+/// epoch its state's blocks, and each arc after the state of its last epoch (at the end of its
+/// life, so it is not coupled to every later state), or after the state of `keepUntil[arc]` if
+/// that is later: arcs whose covariances with each other are wanted all stay past the last
+/// start among them, and then every pair of them is on the factor's pattern (no solve).
+/// Constant blocks are left out.
+std::vector<double*> timeOrder(SessionProblem& problem, const std::map<int, int>& keepUntil = {});
 
 }  // namespace slipguard::graph
