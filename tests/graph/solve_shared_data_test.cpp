@@ -124,6 +124,27 @@ TEST(SolveSharedData, GeonetAsStaticRoverFixesEveryEpochWithin1cm) {
   EXPECT_LT(f.worstFixedError, 0.010);
 }
 
+// The same files kinematic with a 10 deg mask, the usual one for geodetic stations (both are
+// choke rings, TRM29659.00; the elevation-dependent weights keep the low satellites weak): the
+// satellites rising between 10 and 15 deg break the cone of the five-satellite tail, and every
+// epoch is fixed. Measured 120 of 120, worst 26.8 mm (00:09:30, as with 15 deg); RTKLIB forward
+// with the same mask on the same files, same run: 114 of 120, worst 31.5 mm.
+TEST(SolveSharedData, GeonetWithTenDegreeMaskFixesEveryEpochWithin3cm) {
+  SLIPGUARD_REQUIRE_SHARED(dir, "geonet_0759_3040");
+  const auto solution = solutionOf(solveYaml(geonetYaml(dir) + "elevation_mask_deg: 10\n", "geonet_mask10"));
+  const FixedEpochs f = fixedEpochsOf("geonet mask 10", solution, kGeonetRoverTruth);
+  EXPECT_EQ(solution.size(), 120u);
+  EXPECT_EQ(f.fixed, 120u);
+  EXPECT_LT(f.worstFixedError, 0.028);
+  if (haveRnx2rtkp()) {
+    const Eigen::Vector3d base(-3978242.4348, 3382841.1715, 3649902.7667);
+    const auto rtklib = runRtklib(testSubfolder("geonet_rtklib10"), "forward", 1, 2, base, dir + "/07590920.05o",
+                                  dir + "/30400920.05o", dir + "/07590920.05n", 10);
+    const FixedEpochs r = fixedEpochsOf("geonet mask 10, RTKLIB forward", rtklib, kGeonetRoverTruth);
+    EXPECT_GE(f.fixed, r.fixed);
+  }
+}
+
 // sept_3034: a moving rover, 5.3 km, mixed receivers, no truth. RTKLIB: 23 % fixed forward,
 // 39 % combined. Two solutions with different ambiguity sets (L1+L2 and L1 only) must agree
 // where both are fixed.
