@@ -34,6 +34,9 @@ std::vector<FactorRecord> addGnssEpochFactors(ceres::Problem& problem, const Ses
                                               const GnssStateBlocks& state, const GnssLosses& losses,
                                               const ArcOfCarrier& arcOf, const AmbiguityBlock& ambiguity) {
   std::vector<FactorRecord> records;
+  std::size_t count = 0;
+  for (const auto& set : epoch.sets) count += set.size();
+  records.reserve(count);
   for (const auto& set : epoch.sets) {
     const auto refGeometry = epoch.geometry.find(set.reference);
     if (refGeometry == epoch.geometry.end()) continue;

@@ -11,6 +11,7 @@
 #include "slipguard/core/statistics.h"
 #include "settled_callback.h"
 
+#include <iterator>
 #include <map>
 #include <tuple>
 
@@ -42,6 +43,9 @@ SessionProblem::SessionProblem(const Session& session, const SessionProblemOptio
   po.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
   po.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
   po.enable_fast_removal = hasImu();  // re-integrated IMU factors are replaced
+  // Every block is added by epoch_factors.cpp with its factor's sizes (tested there): Ceres'
+  // per-residual checks (duplicate and size checks) cost a tenth of each rebuild.
+  po.disable_all_safety_checks = true;
   problem_ = std::make_unique<ceres::Problem>(po);
   if (warmStart && warmStart->states_.size() != session.epochs.size())
     throw Error("warm start from a problem of another session (" + std::to_string(warmStart->states_.size()) +
@@ -51,6 +55,10 @@ SessionProblem::SessionProblem(const Session& session, const SessionProblemOptio
     imuFactorOf_.assign(states_.size(), 0);
     preintegrationBias_.assign(states_.size(), ins::ImuBias::Zero());
   }
+  std::size_t factorCount = 2 * states_.size();  // the motion or IMU factors, and room for the priors
+  for (const auto& epoch : session.epochs)
+    for (const auto& set : epoch.sets) factorCount += set.size();
+  factors_.reserve(factorCount);
   for (int k = 0; k < static_cast<int>(states_.size()); ++k) {
     addEpochFactors(k);
     if (k > 0) hasImu() ? addImuFactors(k) : addMotionFactor(k);
@@ -113,9 +121,9 @@ void SessionProblem::addEpochFactors(int k) {
     blocks.leverArm = options_.imu->leverArm;
     blocks.bodyRate = bodyRate_[static_cast<std::size_t>(k)];
   }
-  for (auto& record : addGnssEpochFactors(*problem_, epoch, k, blocks, losses_.losses(), arcOf,
-                                          [this](int arc) { return ambiguity(arc); }))
-    factors_.push_back(record);
+  std::vector<FactorRecord> records = addGnssEpochFactors(*problem_, epoch, k, blocks, losses_.losses(), arcOf,
+                                                          [this](int arc) { return ambiguity(arc); });
+  factors_.insert(factors_.end(), std::make_move_iterator(records.begin()), std::make_move_iterator(records.end()));
 }
 
 void SessionProblem::addMotionFactor(int k) {

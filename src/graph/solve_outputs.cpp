@@ -92,14 +92,15 @@ void writeStatesCsv(std::ostream& out, const SmootherResult& result) {
 
 void writeResidualsCsv(std::ostream& out, const SessionProblem& problem) {
   out << "gpst,factor,sat,ref_sat,signal,residual,sigma,normalized,robust_weight,arc\n";
-  const auto& states = problem.states();
+  std::vector<std::string> times;  // formatted once per epoch, not once per factor
+  for (const auto& s : problem.states()) times.push_back(s.time.toString());
   char buf[160];
   for (const auto& f : problem.factors()) {
     const FactorResidual r = problem.evaluate(f);
     const bool pair = f.kind == FactorKind::Code || f.kind == FactorKind::Carrier || f.kind == FactorKind::Doppler ||
                       f.kind == FactorKind::AmbiguityHold;
     const bool single = f.kind == FactorKind::AmbiguityPrior;
-    out << states[static_cast<std::size_t>(f.epoch)].time.toString() << ',' << toString(f.kind) << ','
+    out << times[static_cast<std::size_t>(f.epoch)] << ',' << toString(f.kind) << ','
         << (pair || single ? f.sat.toString() : "") << ',' << (pair ? f.ref.toString() : "") << ',' << f.signal;
     std::snprintf(buf, sizeof buf, ",%.6g,%.6g,%.4f,%.4f,", r.residual, f.sigma, r.normalized, r.weight);
     out << buf;

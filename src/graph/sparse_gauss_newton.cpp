@@ -1,7 +1,7 @@
 #include "slipguard/graph/sparse_gauss_newton.h"
 
 #include "slipguard/graph/normal_equations.h"
-#include "slipguard/graph/sparse_covariance.h"
+#include "slipguard/graph/sparse_normal_equations.h"
 
 #include <Eigen/SparseCholesky>
 
@@ -14,8 +14,9 @@ GaussNewtonRun sparseGaussNewton(ceres::Problem& problem, const std::vector<doub
   std::vector<double> before;
   double costBefore = 0.0;
   Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Upper, Eigen::NaturalOrdering<int>> factor;
+  SparseNormalEquationsBuilder normalEquations(problem, order);  // the same factors at every step
   for (int iteration = 0; iteration <= maxIterations; ++iteration) {
-    const SparseNormalEquations ne = sparseNormalEquations(problem, order);
+    const SparseNormalEquations& ne = normalEquations.evaluate();
     if (iteration == 0) run.initialCost = ne.cost;
     if (!before.empty() && !(ne.cost <= costBefore + tolerance)) {
       restore(problem, order, before);

@@ -10,6 +10,7 @@
 // ceres::Covariance grow with the square of the session. Entries off the pattern are still
 // exact: their columns are solved (counted in solvedColumns()).
 #include "slipguard/graph/selected_inverse.h"
+#include "slipguard/graph/sparse_normal_equations.h"
 
 #include <Eigen/Core>
 
@@ -23,17 +24,6 @@
 namespace slipguard::graph {
 
 class SessionProblem;
-
-/// J^T J (upper triangle), J^T r and the cost (1/2 chi^2 after the losses) of a problem at its
-/// current values, columns in the given order of its non-constant blocks (tangent spaces).
-struct SparseNormalEquations {
-  Eigen::SparseMatrix<double> H;
-  Eigen::VectorXd g;
-  double cost = 0.0;
-  std::unordered_map<const double*, std::pair<Eigen::Index, int>> column;  // block -> (first column, tangent size)
-};
-/// Throws slipguard::Error as SparseCovariance's constructor does.
-SparseNormalEquations sparseNormalEquations(const ceres::Problem& problem, const std::vector<double*>& order);
 
 class SparseCovariance {
  public:

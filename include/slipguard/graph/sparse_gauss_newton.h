@@ -1,6 +1,6 @@
 #pragma once
 // Gauss-Newton on a problem's sparse normal equations in a given elimination order
-// (sparse_covariance.h: sparseNormalEquations), factorised by sparse LDL^T: the batch's stages in
+// (sparse_normal_equations.h), factorised by sparse LDL^T: the batch's stages in
 // time order, where the factor is a band (a state per epoch and the arcs alive then), instead
 // of a Ceres iteration's program evaluation, supernodal factorisation and trust-region step.
 // The robust losses enter as Ceres applies them (the corrected Jacobians of a residual block's
