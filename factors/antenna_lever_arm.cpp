@@ -2,6 +2,7 @@
 
 #include "slipguard/core/rotations.h"
 
+#include <ceres/manifold.h>
 #include <ceres/sized_cost_function.h>
 
 namespace slipguard::factors {
@@ -23,6 +24,15 @@ Eigen::Matrix<double, 3, 4> rotatedVectorJacobian(const double* q, const Eigen::
   Eigen::Matrix<double, 3, 4> J;
   J.leftCols<3>() = -2.0 * w * skew(l) - 2.0 * skew(t) - 2.0 * skew(u) * skew(l);
   J.col(3) = 2.0 * t;
+  return J;
+}
+
+Eigen::Matrix<double, 3, 6> antennaPositionTangentJacobian(const double* q, const Eigen::Vector3d& lever) {
+  Eigen::Matrix<double, 4, 3, Eigen::RowMajor> plus;
+  ceres::EigenQuaternionManifold().PlusJacobian(q, plus.data());
+  Eigen::Matrix<double, 3, 6> J;
+  J.leftCols<3>().setIdentity();
+  J.rightCols<3>() = rotatedVectorJacobian(q, lever) * plus;
   return J;
 }
 

@@ -26,6 +26,11 @@ namespace slipguard::factors {
 ///   d/dw = 2 (u x l),   d/du = -2 w [l]x - 2 [u x l]x - 2 [u]x [l]x.
 Eigen::Matrix<double, 3, 4> rotatedVectorJacobian(const double* q, const Eigen::Vector3d& l);
 
+/// d p_ant / d (p, delta) at q, delta the tangent of ceres::EigenQuaternionManifold (Plus(q, delta)
+/// turns q by 2 |delta|, so a rotation vector dtheta is 2 delta): [I | (d C l / d q) (d Plus / d delta)].
+/// The antenna's covariance from the IMU state's joint (p, attitude tangent) covariance S is J S J^T.
+Eigen::Matrix<double, 3, 6> antennaPositionTangentJacobian(const double* q, const Eigen::Vector3d& lever);
+
 template <typename T>
 void antennaPosition(const T* p, const T* q, const Eigen::Vector3d& lever, T* out) {
   const Eigen::Quaternion<T> C(q[3], q[0], q[1], q[2]);

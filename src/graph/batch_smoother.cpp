@@ -2,6 +2,8 @@
 
 #include "slipguard/graph/sparse_covariance.h"
 
+#include "factors/antenna_lever_arm.h"
+
 #include <chrono>
 #include <cmath>
 #include <set>
@@ -36,8 +38,13 @@ bool marginalCovariances(SessionProblem& problem, const std::set<int>& fixedArcs
   if (!covariance.ok()) return false;
   for (std::size_t k = 0; k < epochs.size(); ++k) {
     NavState& s = problem.states()[k];
-    epochs[k].positionCovariance = covariance.block(s.position, s.position);
-    if (!problem.hasImu()) continue;
+    if (!problem.hasImu()) {
+      epochs[k].positionCovariance = covariance.block(s.position, s.position);
+      continue;
+    }
+    // The antenna's, as its position is written: p + C l, the attitude's share through the arm.
+    const Eigen::Matrix<double, 3, 6> J = factors::antennaPositionTangentJacobian(s.attitude, problem.imuSession()->leverArm);
+    epochs[k].positionCovariance = J * covariance.matrix({s.position, s.attitude}) * J.transpose();
     // EigenQuaternionManifold's tangent is half the rotation vector (Plus multiplies by
     // [cos|d|, sin|d| d/|d|], a rotation by 2|d|): the rotation's covariance is four times it.
     epochs[k].attitudeCovariance = 4.0 * covariance.block(s.attitude, s.attitude);

@@ -327,16 +327,14 @@ bool WindowSmoother::linearize(Linearization& lin, bool allPositions) {
   // Position sigmas of the states written next: the head now, those that leave the window after
   // this epoch (all at the end of the input); 3 covariance columns each (6 with the attitude).
   // With the IMU it is the antenna's, p + C l: the attitude's uncertainty (small while the IMU
-  // observes it, not across an IMU gap) moves it by -[C l]x dtheta (Ceres' quaternion tangent is
-  // a rotation in ECEF, q <- Exp(dtheta) q).
+  // observes it, not across an IMU gap) moves it through the lever arm
+  // (factors::antennaPositionTangentJacobian, in the quaternion manifold's tangent).
   auto positionCovarianceOf = [&](Slot& slot) {
     const Eigen::Index o = lin.layout.offset.at(slot.state.position);
     Eigen::Matrix<double, 3, Eigen::Dynamic> J = Eigen::Matrix3d::Identity();
     std::vector<Eigen::Index> at{o, o + 1, o + 2};
     if (hasImu()) {
-      const Eigen::Quaterniond C(Eigen::Map<const Eigen::Vector4d>(slot.state.attitude));
-      J.conservativeResize(3, 6);
-      J.rightCols<3>() = -skew(C * options_.smoother.problem.imu->leverArm);
+      J = factors::antennaPositionTangentJacobian(slot.state.attitude, options_.smoother.problem.imu->leverArm);
       const Eigen::Index a = lin.layout.offset.at(slot.state.attitude);
       at.insert(at.end(), {a, a + 1, a + 2});
     }

@@ -9,6 +9,7 @@
 #include "slipguard/core/rotations.h"
 #include "synthetic_geometry.h"
 
+#include <ceres/manifold.h>
 #include <gtest/gtest.h>
 
 #include <memory>
@@ -61,6 +62,32 @@ TEST(AntennaLeverArm, LeverArmTermsHaveExactJacobians) {
       new AntennaTerms{Eigen::Vector3d(0.02, -0.01, 0.3), Eigen::Vector3d(0.1, -0.05, 0.4)});
   const Eigen::Quaterniond q = quaternionExp(Eigen::Vector3d(0.2, -0.5, 1.2));
   EXPECT_TRUE(test::jacobiansMatchNumeric(cost, {{1.0, -2.0, 0.5}, {6.0, -3.0, 0.2}, block(q)}, 1e-7));
+}
+
+// The antenna position's Jacobian in the manifold's tangent, against central differences of
+// p + C(Plus(q, delta)) l; and the size of the attitude term: a rotation by 2 |delta|, so a
+// small delta about body z moves a 1 m arm along x by 2 |delta| sideways.
+TEST(AntennaLeverArm, TangentJacobianMatchesTheManifoldsPlus) {
+  const Eigen::Quaterniond q = quaternionExp(Eigen::Vector3d(0.4, -0.9, 2.1));
+  const double qq[4] = {q.x(), q.y(), q.z(), q.w()}, p[3] = {1.0, 2.0, 3.0};
+  const Eigen::Vector3d lever(0.3, -0.2, 0.9);
+  const Eigen::Matrix<double, 3, 6> J = antennaPositionTangentJacobian(qq, lever);
+  const ceres::EigenQuaternionManifold manifold;
+  const double h = 1e-6;
+  for (int k = 0; k < 3; ++k) {
+    double delta[3] = {0, 0, 0}, plus[4], minus[4], a[3], b[3];
+    delta[k] = h;
+    manifold.Plus(qq, delta, plus);
+    delta[k] = -h;
+    manifold.Plus(qq, delta, minus);
+    antennaPosition(p, plus, lever, a);
+    antennaPosition(p, minus, lever, b);
+    for (int r = 0; r < 3; ++r) EXPECT_NEAR(J(r, 3 + k), (a[r] - b[r]) / (2 * h), 1e-8) << r << " " << k;
+  }
+  EXPECT_TRUE(J.leftCols<3>().isIdentity());
+  const double identity[4] = {0, 0, 0, 1};
+  const Eigen::Matrix<double, 3, 6> J0 = antennaPositionTangentJacobian(identity, Eigen::Vector3d::UnitX());
+  EXPECT_NEAR(J0(1, 5), 2.0, 1e-12);  // d y / d delta_z
 }
 
 TEST(AntennaLeverArm, AdaptersEqualTheirGnssFactorsAtTheAntennaAndHaveRightJacobians) {
