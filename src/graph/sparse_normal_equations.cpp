@@ -17,6 +17,7 @@ SparseNormalEquationsBuilder::SparseNormalEquationsBuilder(const ceres::Problem&
   for (double* b : order) {
     if (!blockIndex.emplace(b, static_cast<int>(first_.size())).second)
       throw Error("sparse normal equations: a parameter block is listed twice");
+    if (problem.IsParameterBlockConstant(b)) throw Error("sparse normal equations: a constant block is listed");
     const int width = problem.ParameterBlockTangentSize(b);
     out_.column[b] = {size, width};
     first_.push_back(size);
@@ -42,9 +43,11 @@ SparseNormalEquationsBuilder::SparseNormalEquationsBuilder(const ceres::Problem&
                terms_.size(), 0, pairOf_.size()};
     std::size_t need = static_cast<std::size_t>(r.rows);
     for (std::size_t k = 0; k < touched.size(); ++k) {
-      if (problem.IsParameterBlockConstant(touched[k])) continue;
       const auto it = blockIndex.find(touched[k]);
-      if (it == blockIndex.end()) throw Error("sparse normal equations: a residual block touches a block not in the order");
+      if (it == blockIndex.end()) {  // constant blocks are not in the order, and get no column
+        if (problem.IsParameterBlockConstant(touched[k])) continue;
+        throw Error("sparse normal equations: a residual block touches a block not in the order");
+      }
       terms_.push_back({static_cast<int>(k), it->second});
       need += static_cast<std::size_t>(r.rows * width_[static_cast<std::size_t>(it->second)]);
     }

@@ -78,6 +78,7 @@ TEST(SparseNormalEquations, RefuseBadOrders) {
   Fixture f(false);
   EXPECT_THROW(SparseNormalEquationsBuilder(f.problem, {f.p, f.q, f.b1}), Error);  // b2 missing
   EXPECT_THROW(SparseNormalEquationsBuilder(f.problem, {f.p, f.q, f.b1, f.b2, f.p}), Error);  // p twice
+  EXPECT_THROW(SparseNormalEquationsBuilder(f.problem, {f.p, f.q, f.b1, f.b2, f.fixed}), Error);  // constant
 }
 
 }  // namespace

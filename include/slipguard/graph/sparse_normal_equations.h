@@ -30,8 +30,8 @@ struct SparseNormalEquations {
 class SparseNormalEquationsBuilder {
  public:
   /// `order`: the problem's non-constant parameter blocks, each once (constant blocks get no
-  /// column). Throws slipguard::Error when a block is listed twice or a residual block touches a
-  /// non-constant block not listed. The problem's residual blocks and their constant blocks
+  /// column). Throws slipguard::Error when a block is listed twice, a constant block is listed,
+  /// or a residual block touches a non-constant block not listed. The problem's residual blocks and their constant blocks
   /// must not change while the builder is used.
   SparseNormalEquationsBuilder(const ceres::Problem& problem, const std::vector<double*>& order);
 
