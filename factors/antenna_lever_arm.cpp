@@ -87,8 +87,8 @@ class LeverArmCarrierCost final : public ceres::SizedCostFunction<1, 3, 4, 1, 1>
     if (jacobians) {
       if (jacobians[0]) Eigen::Map<Eigen::Vector3d>{jacobians[0]} = dp;
       if (jacobians[1]) Eigen::Map<Eigen::Vector4d>{jacobians[1]} = dq;
-      if (jacobians[2]) jacobians[2][0] = factor_.ambiguityGradient();
-      if (jacobians[3]) jacobians[3][0] = -factor_.ambiguityGradient();
+      if (jacobians[2]) jacobians[2][0] = factor_.satAmbiguityGradient();
+      if (jacobians[3]) jacobians[3][0] = factor_.refAmbiguityGradient();
     }
     return true;
   }

@@ -73,10 +73,12 @@ class LeverArmCarrierFactor {
     antennaPosition(p, q, lever_, antenna);
     return inner_(antenna, N_sat, N_ref, residual);
   }
-  /// The residual with its gradients; d r / d N_sat = -d r / d N_ref = ambiguityGradient().
+  /// The residual with its gradients; d r / d N_sat = satAmbiguityGradient(), d r / d N_ref =
+  /// refAmbiguityGradient() (the inner factor's).
   double evaluate(const double* p, const double* q, double N_sat, double N_ref, Eigen::Vector3d& dp,
                   Eigen::Vector4d& dq) const;
-  double ambiguityGradient() const { return inner_.ambiguityGradient(); }
+  double satAmbiguityGradient() const { return inner_.satAmbiguityGradient(); }
+  double refAmbiguityGradient() const { return inner_.refAmbiguityGradient(); }
   static ceres::CostFunction* Create(const DoubleDifferencedCarrierFactor& inner, const Eigen::Vector3d& lever);
 
  private:

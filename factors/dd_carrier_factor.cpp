@@ -6,12 +6,23 @@ namespace slipguard::factors {
 
 DoubleDifferencedCarrierFactor::DoubleDifferencedCarrierFactor(const DdSatellites& sats, double observedMetres,
                                                                double baseTerm, double wavelength, double sigma)
-    : sats_(sats), observed_(observedMetres), baseTerm_(baseTerm), wavelength_(wavelength), sigma_(sigma) {
+    : DoubleDifferencedCarrierFactor(sats, observedMetres, baseTerm, wavelength, wavelength, sigma) {}
+
+DoubleDifferencedCarrierFactor::DoubleDifferencedCarrierFactor(const DdSatellites& sats, double observedMetres,
+                                                               double baseTerm, double satWavelength,
+                                                               double refWavelength, double sigma)
+    : sats_(sats),
+      observed_(observedMetres),
+      baseTerm_(baseTerm),
+      satWavelength_(satWavelength),
+      refWavelength_(refWavelength),
+      sigma_(sigma) {
   constexpr const char* kName = "DoubleDifferencedCarrierFactor";
   detail::requireSatellites(sats, kName);
   detail::requireFinite(observedMetres, kName, "observed DD carrier phase");
   detail::requireFinite(baseTerm, kName, "base term");
-  detail::requirePositive(wavelength, kName, "wavelength");
+  detail::requirePositive(satWavelength, kName, "wavelength");
+  detail::requirePositive(refWavelength, kName, "reference wavelength");
   detail::requirePositive(sigma, kName, "sigma");
 }
 
@@ -19,7 +30,7 @@ double DoubleDifferencedCarrierFactor::evaluate(const double* p, double N_sat, d
   Eigen::Vector3d dRef;
   const double geometry = (sagnacRange(sats_.sat, p, dp) - sagnacRange(sats_.ref, p, dRef)) - baseTerm_;
   dp = (dp - dRef) / sigma_;
-  return (geometry + wavelength_ * (N_sat - N_ref) - observed_) / sigma_;
+  return (geometry + refWavelength_ * (N_sat - N_ref) + (satWavelength_ - refWavelength_) * N_sat - observed_) / sigma_;
 }
 
 namespace {
@@ -32,8 +43,8 @@ class CarrierCost final : public ceres::SizedCostFunction<1, 3, 1, 1> {
     residual[0] = factor_.evaluate(x[0], x[1][0], x[2][0], dp);
     if (jacobians) {
       if (jacobians[0]) Eigen::Map<Eigen::Vector3d>{jacobians[0]} = dp;
-      if (jacobians[1]) jacobians[1][0] = factor_.ambiguityGradient();
-      if (jacobians[2]) jacobians[2][0] = -factor_.ambiguityGradient();
+      if (jacobians[1]) jacobians[1][0] = factor_.satAmbiguityGradient();
+      if (jacobians[2]) jacobians[2][0] = factor_.refAmbiguityGradient();
     }
     return true;
   }
@@ -47,6 +58,13 @@ class CarrierCost final : public ceres::SizedCostFunction<1, 3, 1, 1> {
 ceres::CostFunction* DoubleDifferencedCarrierFactor::Create(const DdSatellites& sats, double observedMetres,
                                                             double baseTerm, double wavelength, double sigma) {
   return new CarrierCost(DoubleDifferencedCarrierFactor(sats, observedMetres, baseTerm, wavelength, sigma));
+}
+
+ceres::CostFunction* DoubleDifferencedCarrierFactor::Create(const DdSatellites& sats, double observedMetres,
+                                                            double baseTerm, double satWavelength,
+                                                            double refWavelength, double sigma) {
+  return new CarrierCost(
+      DoubleDifferencedCarrierFactor(sats, observedMetres, baseTerm, satWavelength, refWavelength, sigma));
 }
 
 }  // namespace slipguard::factors

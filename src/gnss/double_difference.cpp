@@ -11,6 +11,13 @@ int DoubleDifferenceSet::indexOf(const SatId& sat) const {
   return it == sats.end() ? -1 : static_cast<int>(it - sats.begin());
 }
 
+double DoubleDifferenceSet::wavelengthOf(const SatId& sat) const {
+  if (!fdma) return wavelength;
+  if (sat == reference) return referenceWavelength;
+  const int i = indexOf(sat);
+  return i >= 0 && static_cast<std::size_t>(i) < wavelengths.size() ? wavelengths[static_cast<std::size_t>(i)] : 0.0;
+}
+
 const DoubleDifferenceSet* DoubleDifferenceEpoch::find(GnssSystem system, char band, DdObservable observable) const {
   for (const auto& s : sets)
     if (s.system == system && s.band == band && s.observable == observable) return &s;
@@ -55,7 +62,16 @@ struct Candidate {
   const SatelliteObservation* rover;
   const SatelliteObservation* base;
   double elevation;
+  int glonassChannel;  // 0 outside GLONASS
 };
+
+// The channel of a GLONASS satellite, nullopt where unknown or out of range: -7..6 today (GLONASS
+// ICD 5.1 section 3.3.1.4), up to 13 in older files (the range the navigation reader accepts).
+std::optional<int> glonassChannelOf(const SatId& sat, const std::map<int, int>& channels) {
+  const auto it = channels.find(sat.prn);
+  if (it == channels.end() || it->second < -7 || it->second > 13) return std::nullopt;
+  return it->second;
+}
 
 // Rover and base codes of one observable (e.g. "L1C" at the rover, "L1X" at the base).
 using CodePair = std::pair<std::string, std::string>;
@@ -90,12 +106,21 @@ std::optional<DoubleDifferenceEpoch> DoubleDifferencer::process(const Observatio
   std::map<SatId, Candidate> common;
   for (const auto& r : rover.satellites) {
     const char system = r.sat.systemChar();
-    if (system == 'R' || options_.systems.find(system) == std::string::npos) continue;
+    if (options_.systems.find(system) == std::string::npos) continue;
     const auto* b = base.find(r.sat);
     if (!b) continue;
     const auto el = elevation(r.sat);
     if (!el || !(*el >= options_.elevationMask)) continue;
-    common.emplace(r.sat, Candidate{&r, b, *el});
+    int channel = 0;
+    if (r.sat.system == GnssSystem::Glonass) {
+      const auto k = glonassChannelOf(r.sat, options_.glonassChannels);
+      if (!k) {
+        out.withoutChannel.push_back(r.sat);  // no wavelength: left out, never a wrong one
+        continue;
+      }
+      channel = *k;
+    }
+    common.emplace(r.sat, Candidate{&r, b, *el, channel});
   }
 
   // Carrier code pairs (rover, base) per (system, band) with the satellites that have them.
@@ -105,7 +130,8 @@ std::optional<DoubleDifferenceEpoch> DoubleDifferencer::process(const Observatio
   std::map<std::pair<char, char>, std::map<CodePair, std::vector<SatId>>> bands;
   for (const auto& [sat, c] : common)
     for (const auto& [rc, rv] : c.rover->values) {
-      if (rc.size() != 3 || rc[0] != 'L' || !rv.valid() || carrierWavelength(sat.system, rc) <= 0.0) continue;
+      if (rc.size() != 3 || rc[0] != 'L' || !rv.valid() || carrierWavelength(sat.system, rc, c.glonassChannel) <= 0.0)
+        continue;
       for (const auto& [bc, bv] : c.base->values)
         if (bc.size() == 3 && bc[0] == 'L' && bc[1] == rc[1] && bv.valid())
           bands[{sat.systemChar(), rc[1]}][{rc, bc}].push_back(sat);
@@ -140,7 +166,9 @@ std::optional<DoubleDifferenceEpoch> DoubleDifferencer::process(const Observatio
     groups_[key] = GroupState{ref, chosen};
 
     const GnssSystem system = static_cast<GnssSystem>(key.first);
-    const double lambda = carrierWavelength(system, chosen.first);
+    const bool fdma = isFrequencyDivision(system, chosen.first);
+    auto lambdaOf = [&](const Candidate& c) { return carrierWavelength(system, chosen.first, c.glonassChannel); };
+    const double lambda = fdma ? 0.0 : lambdaOf(common.at(ref));
     const Candidate& refCandidate = common.at(ref);
     for (DdObservable observable : {DdObservable::Code, DdObservable::Carrier, DdObservable::Doppler}) {
       DoubleDifferenceSet set;
@@ -152,12 +180,18 @@ std::optional<DoubleDifferenceEpoch> DoubleDifferencer::process(const Observatio
       set.code = codes.first;
       set.baseCode = codes.second;
       set.reference = ref;
+      set.fdma = fdma;
       set.wavelength = lambda;
+      set.referenceWavelength = lambdaOf(refCandidate);
       const auto refSd = singleDifference(refCandidate, codes);
       if (!refSd) continue;
       double a = options_.carrierSigmaA, b = options_.carrierSigmaB;
       if (observable == DdObservable::Code) a = options_.codeSigmaA, b = options_.codeSigmaB;
       if (observable == DdObservable::Doppler) a = options_.dopplerSigmaA, b = options_.dopplerSigmaB;
+      // Native units to metres: code m; carrier cycles * lambda; Doppler Hz * -lambda (m/s).
+      auto toMetres = [&](double wavelength) {
+        return observable == DdObservable::Code ? 1.0 : (observable == DdObservable::Carrier ? wavelength : -wavelength);
+      };
       // Single-difference variances in metres (m/s), reference first.
       std::vector<double> sdVar{2.0 * elevationVariance(a, b, refCandidate.elevation)};
       std::vector<double> values;
@@ -167,7 +201,10 @@ std::optional<DoubleDifferenceEpoch> DoubleDifferencer::process(const Observatio
         const auto sd = singleDifference(c, codes);
         if (!sd) continue;
         set.sats.push_back(sat);
-        values.push_back(*sd - *refSd);
+        set.wavelengths.push_back(lambdaOf(c));
+        // FDMA: each SD to metres with its own wavelength first (the receiver clock cancels in metres).
+        values.push_back(fdma ? toMetres(set.wavelengths.back()) * *sd - toMetres(set.referenceWavelength) * *refSd
+                              : *sd - *refSd);
         sdVar.push_back(2.0 * elevationVariance(a, b, c.elevation));
         if (observable == DdObservable::Carrier) set.slipFlag.push_back(slipped(c, codes) || slipped(refCandidate, codes));
       }
@@ -175,10 +212,9 @@ std::optional<DoubleDifferenceEpoch> DoubleDifferencer::process(const Observatio
       set.values = Eigen::Map<Eigen::VectorXd>(values.data(), static_cast<Eigen::Index>(values.size()));
       set.covarianceMetres = doubleDifferenceCovariance(
           Eigen::Map<Eigen::VectorXd>(sdVar.data(), static_cast<Eigen::Index>(sdVar.size())));
-      // Native units: code m; carrier cycles = m / lambda; Doppler Hz = -(m/s) / lambda.
-      const double toMetres = observable == DdObservable::Code ? 1.0 : (observable == DdObservable::Carrier ? lambda : -lambda);
-      set.metres = set.values * toMetres;
-      set.covariance = set.covarianceMetres / (toMetres * toMetres);
+      const double scale = fdma ? 1.0 : toMetres(lambda);
+      set.metres = set.values * scale;
+      set.covariance = set.covarianceMetres / (scale * scale);
       out.sets.push_back(std::move(set));
     }
   }

@@ -89,4 +89,8 @@ double carrierWavelength(GnssSystem system, const std::string& code, int glonass
   return f > 0.0 ? constants::kSpeedOfLight / f : 0.0;
 }
 
+bool isFrequencyDivision(GnssSystem system, const std::string& code) {
+  return system == GnssSystem::Glonass && code.size() >= 2 && (code[1] == '1' || code[1] == '2');
+}
+
 }  // namespace slipguard::gnss

@@ -19,8 +19,17 @@
 // kept while it stays tracked on that signal by both receivers and above the mask, so the
 // reference changes only when it has to: that needs state across epochs (DoubleDifferencer).
 // Elevations come in from the caller (a map or a callback), so this module does not depend on
-// orbit computation. GLONASS (FDMA: DD carriers of different frequencies are not integers) is
-// not differenced.
+// orbit computation.
+//
+// GLONASS (FDMA): each satellite transmits on its own channel k (L1 = 1602 + 0.5625 k MHz, L2 =
+// 1246 + 0.4375 k MHz; GLONASS ICD 5.1 section 3.3.1.4), so a satellite's phase is converted to
+// metres with its own wavelength before the between-satellite difference:
+//   DD_i = lambda_i (phi_rover,i - phi_base,i) - lambda_ref (phi_rover,ref - phi_base,ref)   (m)
+// The SD receiver clock is the same range in metres for every satellite and cancels there; in
+// cycles it would not (c dt / lambda_i differs), and the DD of cycles is no integer. Such a set
+// has `fdma` set, no common `wavelength`, and its `values` in metres. Channels come from the
+// options (navigation file / GLONASS SLOT / FRQ #); a GLONASS satellite without one is left out
+// (DoubleDifferenceEpoch::withoutChannel) rather than given a wrong wavelength.
 #include "slipguard/gnss/types.h"
 
 #include <Eigen/Core>
@@ -38,7 +47,8 @@ enum class DdObservable { Code, Carrier, Doppler };
 
 struct DoubleDifferenceOptions {
   double elevationMask = 15.0 * 3.14159265358979323846 / 180.0;  // rad
-  std::string systems = "GECJ";  // systems to difference; 'R' is ignored (FDMA)
+  std::string systems = "GECJ";  // systems to difference
+  std::map<int, int> glonassChannels;  // GLONASS slot -> frequency channel k (-7..6)
   // sigma^2(el) = a^2 + b^2 / sin^2(el) of one undifferenced observation.
   double codeSigmaA = 0.3, codeSigmaB = 0.3;          // m
   double carrierSigmaA = 0.003, carrierSigmaB = 0.003;  // m
@@ -58,9 +68,12 @@ struct DoubleDifferenceSet {
   std::string code;      // RINEX 3 code of this observable at the rover: "C1C", "L1C", "D1C"
   std::string baseCode;  // and at the base: the same, or another attribute of the band ("L1X")
   SatId reference;
-  double wavelength = 0.0;  // m
+  bool fdma = false;        // GLONASS: a wavelength per satellite (see the top of this file)
+  double wavelength = 0.0;  // m, common to the group; 0 where `fdma`
+  double referenceWavelength = 0.0;  // m, the reference satellite's
   std::vector<SatId> sats;  // the non-reference satellites, highest first
-  Eigen::VectorXd values;   // code m, carrier cycles, Doppler Hz
+  std::vector<double> wavelengths;  // m, of each of `sats` (all `wavelength` unless `fdma`)
+  Eigen::VectorXd values;   // code m, carrier cycles, Doppler Hz; where `fdma`: as `metres`
   Eigen::VectorXd metres;   // code m, carrier m, Doppler as range rate m/s (-lambda * Hz)
   Eigen::MatrixXd covariance;        // of `values`
   Eigen::MatrixXd covarianceMetres;  // of `metres`
@@ -69,11 +82,15 @@ struct DoubleDifferenceSet {
   std::size_t size() const { return sats.size(); }
   /// Index of `sat` in `sats`, or -1.
   int indexOf(const SatId& sat) const;
+  /// The wavelength of `sat`, m: `wavelength` unless `fdma`, else the satellite's own (0 for a
+  /// satellite not in the set).
+  double wavelengthOf(const SatId& sat) const;
 };
 
 struct DoubleDifferenceEpoch {
   GpsTime time;  // the rover's epoch time
   std::vector<DoubleDifferenceSet> sets;
+  std::vector<SatId> withoutChannel;  // GLONASS satellites left out: frequency channel unknown
   const DoubleDifferenceSet* find(GnssSystem system, char band, DdObservable observable) const;
 };
 

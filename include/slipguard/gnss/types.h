@@ -98,5 +98,8 @@ struct ObservationHeader {
 double carrierFrequency(GnssSystem system, const std::string& code, int glonassChannel = 0);
 /// Wavelength in metres (0 where the frequency is unknown).
 double carrierWavelength(GnssSystem system, const std::string& code, int glonassChannel = 0);
+/// True for the FDMA signals (GLONASS G1 and G2: a frequency per satellite); their double
+/// differences of cycles are not integers.
+bool isFrequencyDivision(GnssSystem system, const std::string& code);
 
 }  // namespace slipguard::gnss
