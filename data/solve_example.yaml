@@ -15,7 +15,7 @@ imu_select: [0, 1, 2, 3]                 # IMU ids to fuse (default: all; [0] = 
                                          #   default: measured on the log's longest static stretch
 mode: batch                              # batch (the whole session as one problem) or window (fixed-lag, epoch by epoch: graph/window_run.h)
 window_s: 10                             # sliding-window length (window mode)
-systems: [G, E, C, J]                    # GPS, Galileo, BeiDou, QZSS (GLONASS is not differenced)
+systems: [G, E, C, J]                    # GPS, Galileo, BeiDou, QZSS; add R for GLONASS (float ambiguities only)
 frequencies: 2                           # bands per system, the first N both receivers track of:
                                          #   GPS/QZSS L1 L2 L5, Galileo E1 E5b E5a, BeiDou B1I B2I B3I
 elevation_mask_deg: 15

@@ -10,12 +10,16 @@ void shiftCarrier(Session& session, const gnss::SatId& sat, const std::string& c
     for (auto& set : epoch.sets) {
       if (set.observable != gnss::DdObservable::Carrier || set.code != code || set.system != sat.system) continue;
       // DD_i = SD_i - SD_ref: the satellite's own DD moves with it, the reference's move against it.
+      // (An FDMA set's values are metres, each cycle of the satellite's own wavelength; the slip
+      // stage never repairs GLONASS, but an edit stays consistent.)
+      const double metres = cycles * set.wavelengthOf(sat);
+      const double inValues = set.fdma ? metres : cycles;
       if (set.reference == sat) {
-        set.values.array() -= cycles;
-        set.metres.array() -= cycles * set.wavelength;
+        set.values.array() -= inValues;
+        set.metres.array() -= metres;
       } else if (const int i = set.indexOf(sat); i >= 0) {
-        set.values(i) += cycles;
-        set.metres(i) += cycles * set.wavelength;
+        set.values(i) += inValues;
+        set.metres(i) += metres;
       }
     }
   }

@@ -81,13 +81,15 @@ std::vector<FactorRecord> addGnssEpochFactors(ceres::Problem& problem, const Ses
           record.kind = FactorKind::Carrier;
           record.arc = arcOf.at({set.sats[i], set.code});
           record.refArc = arcOf.at({set.reference, set.code});
-          const factors::DoubleDifferencedCarrierFactor f(sats, observed, baseTerm, set.wavelength, sigma);
+          // Each satellite's own wavelength (they differ only for GLONASS FDMA).
+          const double lambdaSat = set.wavelengthOf(set.sats[i]), lambdaRef = set.wavelengthOf(set.reference);
+          const factors::DoubleDifferencedCarrierFactor f(sats, observed, baseTerm, lambdaSat, lambdaRef, sigma);
           record.block =
               state.attitude ? problem.AddResidualBlock(factors::LeverArmCarrierFactor::Create(f, state.leverArm), losses.carrier,
                                                     state.position, state.attitude, ambiguity(record.arc),
                                                     ambiguity(record.refArc))
                        : problem.AddResidualBlock(
-                             factors::DoubleDifferencedCarrierFactor::Create(sats, observed, baseTerm, set.wavelength, sigma),
+                             factors::DoubleDifferencedCarrierFactor::Create(sats, observed, baseTerm, lambdaSat, lambdaRef, sigma),
                              losses.carrier, state.position, ambiguity(record.arc), ambiguity(record.refArc));
           break;
         }

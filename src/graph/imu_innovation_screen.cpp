@@ -64,6 +64,7 @@ struct SdInnovation {
   gnss::SatId sat;
   int arc = -1;
   bool arcBreaks = false;
+  double wavelength = 0;        // m
   double nu = 0, variance = 0;  // m, m^2 (the SD carrier variance of one epoch)
   Eigen::Vector3d lineOfSight = Eigen::Vector3d::Zero();
 };
@@ -119,7 +120,8 @@ void addSetInnovations(const EpochPair& pair, const gnss::DoubleDifferenceSet& s
     s.sat = sat;
     s.arc = ak->second;
     s.arcBreaks = aj == arcsJ.end() || aj->second != ak->second;
-    s.nu = set.wavelength * (ck->second->phaseCycles - cj->second->phaseCycles) -
+    s.wavelength = set.wavelengthOf(sat);
+    s.nu = s.wavelength * (ck->second->phaseCycles - cj->second->phaseCycles) -
            (sdRange(gk->second, antenna.atK) - sdRange(gj->second, antenna.atJ));
     s.variance = variances[m];
     s.lineOfSight = (gk->second.roverSat - antenna.atK).normalized();
@@ -142,7 +144,8 @@ void addSetInnovations(const EpochPair& pair, const gnss::DoubleDifferenceSet& s
     d.sat = s.sat;
     d.pivot = p.sat;
     d.code = set.code;
-    d.wavelength = set.wavelength;
+    d.wavelength = s.wavelength;
+    d.pivotWavelength = p.wavelength;
     d.arc = s.arc;
     d.pivotArc = p.arc;
     d.arcBreaks = s.arcBreaks;
@@ -186,7 +189,7 @@ void screenGroup(const std::vector<ImuInnovation>& group, double z, std::vector<
       cleared += std::abs(d[i]) > z * sigma[i] && std::abs(d[i] - shift) <= z * sigma[i];
     if (cleared >= 2 || (cleared >= 1 && group.front().pivotArcBreaks)) {
       const ImuInnovation& g = group.front();
-      out.push_back(candidate(g.pivotArc, g.epoch, std::abs(shift) / median(sigma), z, -shift / g.wavelength));
+      out.push_back(candidate(g.pivotArc, g.epoch, std::abs(shift) / median(sigma), z, -shift / g.pivotWavelength));
       for (auto& x : d) x -= shift;
     }
   }

@@ -32,13 +32,13 @@ std::vector<ArcResidualSeries> arcResidualSeries(const SessionProblem& problem) 
   std::vector<std::map<int, Sum>> byEpoch(problem.arcs().size());
   for (const auto& f : problem.factors()) {
     if (f.kind != FactorKind::Carrier) continue;
-    const double lambda = problem.arcs()[f.arc].wavelength;
-    const double r = problem.evaluate(f).residual / lambda;
-    const double var = (f.sigma / lambda) * (f.sigma / lambda);
+    const double metres = problem.evaluate(f).residual;
     for (const auto& [arc, sign] : {std::pair{f.arc, -1.0}, std::pair{f.refArc, 1.0}}) {
+      // In cycles of each arc's own wavelength (the two differ for GLONASS FDMA).
+      const double lambda = problem.arcs()[arc].wavelength;
       Sum& s = byEpoch[static_cast<std::size_t>(arc)][f.epoch];
-      s.cycles += sign * r;
-      s.variance += var;
+      s.cycles += sign * (metres / lambda);
+      s.variance += (f.sigma / lambda) * (f.sigma / lambda);
       ++s.n;
     }
   }

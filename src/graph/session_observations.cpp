@@ -16,6 +16,7 @@
 #include <algorithm>
 #include <cmath>
 #include <optional>
+#include <set>
 
 namespace slipguard::graph {
 namespace {
@@ -54,7 +55,6 @@ std::map<char, std::vector<char>> selectBands(const gnss::ObservationHeader& rov
   };
   std::map<char, std::vector<char>> out;
   for (char system : systems) {
-    if (system == 'R') continue;  // FDMA: not double-differenced (double_difference.h)
     for (char band : bandPriority(system))
       if (static_cast<int>(out[system].size()) < frequencies && tracks(rover, system, band) && tracks(base, system, band))
         out[system].push_back(band);
@@ -68,10 +68,30 @@ bool usesBand(const std::map<char, std::vector<char>>& bands, char system, char 
   return it != bands.end() && std::find(it->second.begin(), it->second.end(), band) != it->second.end();
 }
 
+// GLONASS is left out of the single-point solution, which only starts the states (it would
+// need an inter-system clock of its own and its code biases vary with the channel).
 std::vector<gnss::GnssSystem> sppSystems(const std::string& systems) {
   std::vector<gnss::GnssSystem> out;
   for (char s : systems)
     if (s != 'R') out.push_back(static_cast<GnssSystem>(s));
+  return out;
+}
+
+// GLONASS slot -> frequency channel from the broadcast ephemerides (RINEX nav) and the
+// observation headers' GLONASS SLOT / FRQ #. A slot whose sources disagree is left out: which
+// wavelength is right is unknown, and a wrong one would bias every DD of that satellite.
+std::map<int, int> glonassChannels(const gnss::NavigationData& nav, const gnss::ObservationHeader& rover,
+                                   const gnss::ObservationHeader& base) {
+  std::map<int, int> out;
+  std::set<int> conflicting;
+  auto add = [&](int slot, int channel) {
+    const auto [it, added] = out.emplace(slot, channel);
+    if (!added && it->second != channel) conflicting.insert(slot);
+  };
+  for (const auto& g : nav.glonass) add(g.sat.prn, g.frequencyChannel);
+  for (const auto* header : {&rover, &base})
+    for (const auto& [slot, channel] : header->glonassChannels) add(slot, channel);
+  for (const int slot : conflicting) out.erase(slot);
   return out;
 }
 
@@ -82,7 +102,8 @@ CarrierSingleDifference carrierOf(const gnss::DoubleDifferenceSet& set, const Sa
   c.band = set.band;
   c.code = set.code;
   c.baseCode = set.baseCode;
-  c.wavelength = set.wavelength;
+  c.wavelength = set.wavelengthOf(sat);
+  c.floatOnly = set.fdma;  // GLONASS FDMA: its arcs are never fixed nor repaired (double_difference.h)
   const auto* r = rover.find(sat)->find(set.code);
   const auto* b = base.find(sat)->find(set.baseCode);
   c.phaseCycles = r->value - b->value;
@@ -179,6 +200,8 @@ std::vector<char> bandPriority(char system) {
       return {'1', '7', '5'};
     case 'C':
       return {'2', '7', '6'};
+    case 'R':
+      return {'1', '2'};  // G1, G2 (FDMA); the CDMA G3 is not used
     default:
       return {};
   }
@@ -242,6 +265,7 @@ SessionReader::SessionReader(const io::SolveConfig& config, WarningLog& warnings
   ddOptions.codeSigmaA = ddOptions.codeSigmaB = config.codeSigmaM;
   ddOptions.carrierSigmaA = ddOptions.carrierSigmaB = config.carrierSigmaM;
   ddOptions.dopplerSigmaA = ddOptions.dopplerSigmaB = config.dopplerSigmaMps;
+  if (session_.bands.count('R')) ddOptions.glonassChannels = glonassChannels(s.nav, s.rover.header(), s.base.header());
   s.differencer.emplace(ddOptions);
   s.timeTolerance = ddOptions.timeTolerance;
   gnss::GeometryFreeScreenOptions gfOptions;
@@ -326,6 +350,11 @@ bool SessionReader::next(SessionEpoch& out) {
     }
     const auto dd = s.differencer->process(r, b, elevations);
     if (!dd) continue;
+    for (const auto& sat : dd->withoutChannel)
+      warnings_.warn(kWarnGlonassChannelUnknown, sat.toString() + " at " + r.time.toString(1) +
+                                                     ": its frequency channel is unknown (none in the navigation "
+                                                     "files and the observation headers' GLONASS SLOT / FRQ #, or "
+                                                     "they disagree); left out");
     for (const auto& set : dd->sets) {
       if (!usesBand(session.bands, static_cast<char>(set.system), set.band)) continue;
       if (set.observable == gnss::DdObservable::Carrier) {

@@ -106,7 +106,8 @@ std::vector<ArcBreak> arcBreaks(const SessionProblem& problem,
       case ArcStart::PreScreen: b.why = {arc.preScreen->detector, arc.preScreen->statistic, arc.preScreen->threshold}; break;
       default: b.why = {"gap", gap, maxGap}; break;
     }
-    b.tried = gap <= maxRepairGap;
+    // GLONASS FDMA: the jump between two arcs is no integer to repair; the new arc stays float.
+    b.tried = gap <= maxRepairGap && !gnss::isFrequencyDivision(arc.sat.system, arc.code);
     out.push_back(b);
   }
   return out;

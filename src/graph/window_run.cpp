@@ -82,8 +82,10 @@ void writeWindowArcs(std::ostream& out, const WindowSmoother& smoother) {
     const double dd = arc.value - arcs[ref].value;
     std::snprintf(buf, sizeof buf, "%.4f", dd);
     out << arc.id << ',' << arc.sat.toString() << ',' << arc.code << ',' << arc.baseCode << ',' << first.toString()
-        << ',' << last.toString() << ',' << arc.epochs << ',' << toString(arc.start) << ',' << ref << ',' << buf
-        << ",,";
+        << ',' << last.toString() << ',' << arc.epochs << ',' << toString(arc.start) << ',' << ref << ',';
+    // GLONASS FDMA: float only, and no DD in cycles (a wavelength per satellite).
+    if (gnss::isFrequencyDivision(arc.sat.system, arc.code)) out << ",,";
+    else out << buf << ",,";
     if (ref != arc.id) out << std::llround(dd);
     out << '\n';
   }

@@ -60,7 +60,7 @@ struct ImuInnovation {
   int epoch = -1, previousEpoch = -1;  // session epochs k and j
   gnss::SatId sat, pivot;
   std::string code;                    // rover carrier code
-  double wavelength = 0;
+  double wavelength = 0, pivotWavelength = 0;  // m, each satellite's own (they differ for GLONASS FDMA)
   int arc = -1, pivotArc = -1;         // the problem's arcs at k
   bool arcBreaks = false, pivotArcBreaks = false;  // a different arc at j
   double innovation = 0;               // d_i

@@ -98,7 +98,8 @@ struct Session {
 };
 
 /// Bands of each system in the order `frequencies: N` takes them (the first N that both
-/// receivers track): GPS/QZSS L1, L2, L5; Galileo E1, E5b, E5a; BeiDou B1I, B2I, B3I.
+/// receivers track): GPS/QZSS L1, L2, L5; Galileo E1, E5b, E5a; BeiDou B1I, B2I, B3I; GLONASS
+/// G1, G2.
 std::vector<char> bandPriority(char system);
 
 /// The session of `config` one epoch at a time (the window mode's streaming input): the RINEX
@@ -106,6 +107,8 @@ std::vector<char> bandPriority(char system);
 /// files are read whole at construction (a day of broadcast ephemerides is small).
 /// The constructor throws slipguard::Error for the header-level problems readSession names.
 inline constexpr const char* kWarnAwaitingEphemeris = "ephemeris_not_yet_broadcast";
+/// A GLONASS satellite-epoch left out: its frequency channel (so its wavelength) is unknown.
+inline constexpr const char* kWarnGlonassChannelUnknown = "glonass_channel_unknown";
 
 struct SessionReaderOptions {
   /// When the base file ends before the rover's, go on with the rover's epochs (roverOnly, their

@@ -8,8 +8,9 @@
 //   antenna lever arm (the states are at the fused IMU) and the first state has weak priors on
 //   its attitude and biases (a heading the data never observes stays defined),
 //   a weak prior on every SD ambiguity: the common shift of all SD ambiguities of a system and
-//   signal is unobservable in double differences; the prior (sigma 100 cycles, centred at
-//   phase - code) pins it without biasing any double difference measurably,
+//   signal is unobservable in double differences (for GLONASS FDMA the common shift in metres,
+//   N_i + c / lambda_i); the prior (sigma 100 cycles, centred at phase - code) pins it without
+//   biasing any double difference measurably,
 //   and hold factors for double differences fixed at integers.
 // Each factor is recorded (kind, epoch, satellites, signal, arcs) for the residual dump and the
 // epoch-level decisions. The problem stays banded in time: every factor touches the states of
