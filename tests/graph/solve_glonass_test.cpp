@@ -1,7 +1,8 @@
 // GLONASS (FDMA) as float ambiguities on nagoya_static (two Septentrio mosaic-X5, 0.99 m): the
 // solution with and without GLONASS against the surveyed rover position, every epoch still fixed
 // (from the other systems' integers), GLONASS carrier factors in residuals.csv with their
-// normalised RMS, GLONASS arcs in ambiguities.csv and never fixed; L1 only; the window mode.
+// normalised RMS, GLONASS arcs in ambiguities.csv and never fixed; L1 only; the window mode; a
+// slip on a GLONASS carrier (a new float arc); a satellite whose channel is unknown (left out).
 #include "solve_test_support.h"
 
 #include "slipguard/core/constants.h"
@@ -110,6 +111,8 @@ TEST(SolveGlonass, NagoyaDualFrequencyWithAndWithoutGlonass) {
   const auto b = scoreAgainstPoint(solutionOf(config), kNagoyaRover);
   print("nagoya G+E+C+J L1+L2", a);
   print("nagoya G+R+E+C+J L1+L2", b);
+  EXPECT_NEAR(a.horizontalRms, 0.00125, 0.00005);
+  EXPECT_NEAR(a.verticalRms, 0.00183, 0.00005);
   EXPECT_EQ(b.epochs, 301u);
   EXPECT_DOUBLE_EQ(b.fixRate, 1.0);
   EXPECT_EQ(b.wrongFixRate, 0.0);
@@ -133,6 +136,9 @@ TEST(SolveGlonass, NagoyaL1OnlyWithGlonass) {
   const auto b = scoreAgainstPoint(solutionOf(config), kNagoyaRover);
   print("nagoya G+E+C+J L1", a);
   print("nagoya G+R+E+C+J L1", b);
+  EXPECT_DOUBLE_EQ(a.fixRate, 1.0);
+  EXPECT_NEAR(a.horizontalRms, 0.00140, 0.00005);
+  EXPECT_NEAR(a.verticalRms, 0.00191, 0.00005);
   EXPECT_EQ(b.epochs, 301u);
   EXPECT_DOUBLE_EQ(b.fixRate, 1.0);
   EXPECT_EQ(b.wrongFixRate, 0.0);
@@ -158,6 +164,44 @@ TEST(SolveGlonass, NagoyaWindowWithGlonass) {
   EXPECT_EQ(arcs.arcs, 14u);
   EXPECT_EQ(arcs.fixed, 0u);
   EXPECT_EQ(arcs.withCycles, 0u);
+}
+
+// A slip of 3 cycles on R11's L1C at epoch 150 (injected into a copy of the rover file): the
+// geometry-free screen flags both of R11's bands; each starts a new float arc, no integer repair
+// is attempted (slips.csv: new_arc, no jump), and every epoch stays fixed.
+TEST(SolveGlonass, SlipOnAGlonassCarrierStartsANewFloatArc) {
+  SLIPGUARD_REQUIRE_SHARED(dir, "nagoya_static");
+  const std::string scratch = testSubfolder("input");
+  std::string log;
+  ASSERT_EQ(runCommand(slipguardBinary() + " inject-slips " + dir + "/rover.obs " + scratch + "/rover.obs --slips @150:R11:L1C:3 " +
+                           "--truth-out " + scratch + "/slips_truth.csv",
+                       &log),
+            0)
+      << log;
+  std::string yaml = nagoyaYaml(dir, "[G, R, E, C, J]", 2);
+  yaml.replace(yaml.find(dir + "/rover.obs"), dir.size() + 10, scratch + "/rover.obs");
+  const auto config = solveYaml(yaml, "solve");
+  const auto s = scoreAgainstPoint(solutionOf(config), kNagoyaRover);
+  print("nagoya G+R+E+C+J L1+L2, R11 L1C slipped", s);
+  EXPECT_DOUBLE_EQ(s.fixRate, 1.0);
+  EXPECT_EQ(s.wrongFixRate, 0.0);
+  io::CsvReader csv(config.outputDir + "/slips.csv");
+  const std::size_t sat = csv.column("sat"), status = csv.column("status"), jump = csv.column("float_jump_cycles"),
+                    repaired = csv.column("repaired_cycles");
+  std::vector<std::string> f;
+  std::size_t r11 = 0;
+  while (csv.next(f)) {
+    if (f[sat][0] != 'R') continue;
+    EXPECT_EQ(f[sat], "R11");
+    EXPECT_EQ(f[status], "new_arc");
+    EXPECT_EQ(f[jump], "");  // never estimated as an integer jump
+    EXPECT_EQ(f[repaired], "");
+    ++r11;
+  }
+  EXPECT_EQ(r11, 2u);  // L1C and L2C
+  const GlonassArcs arcs = glonassArcs(config);
+  EXPECT_EQ(arcs.arcs, 16u);
+  EXPECT_EQ(arcs.fixed, 0u);
 }
 
 // Bad input: the rover header gives R01 channel 2 where the navigation file says 1. Its wavelength
