@@ -13,6 +13,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -36,7 +37,9 @@ struct StaticScene {
   std::vector<gnss::SatId> sats;
   std::vector<Eigen::Vector3d> satPositions;
   double wavelength = constants::kSpeedOfLight / 1575.42e6;
+  std::vector<double> fdmaWavelengths;  // GLONASS-like: one per satellite (empty: all `wavelength`)
   GpsTime t0 = GpsTime::fromWeekSow(2320, 100000.0);
+  double lambda(std::size_t i) const { return fdmaWavelengths.empty() ? wavelength : fdmaWavelengths[i]; }
 };
 
 // Jumps in cycles by (epoch, satellite index), from that epoch on; LLI where flagged.
@@ -82,27 +85,30 @@ graph::Session staticSession(const StaticScene& s, const std::vector<Jump>& jump
       graph::CarrierSingleDifference c;
       c.sat = s.sats[i];
       c.code = c.baseCode = "L1C";
-      c.wavelength = s.wavelength;
-      c.phaseCycles = range / s.wavelength + cycles;
+      c.wavelength = s.lambda(i);
+      c.phaseCycles = range / c.wavelength + cycles;
       c.codeMetres = range;
       c.lossOfLock = lli;
       e.carriers.push_back(c);
-      sdMetres.push_back(s.wavelength * c.phaseCycles);
+      sdMetres.push_back(c.wavelength * c.phaseCycles);
       sdVariance[static_cast<Eigen::Index>(m)] = 2.0 * gnss::elevationVariance(0.003, 0.003, g.elevation);
     }
     gnss::DoubleDifferenceSet set;
     set.code = set.baseCode = "L1C";
     set.reference = s.sats[present[0]];
-    set.wavelength = s.wavelength;
+    set.fdma = !s.fdmaWavelengths.empty();
+    set.wavelength = set.fdma ? 0.0 : s.wavelength;
+    set.referenceWavelength = s.lambda(present[0]);
     const Eigen::Index n = static_cast<Eigen::Index>(present.size()) - 1;
     set.values.resize(n), set.metres.resize(n);
     for (Eigen::Index i = 0; i < n; ++i) {
       set.sats.push_back(s.sats[present[static_cast<std::size_t>(i) + 1]]);
+      set.wavelengths.push_back(s.lambda(present[static_cast<std::size_t>(i) + 1]));
       set.metres[i] = sdMetres[static_cast<std::size_t>(i) + 1] - sdMetres[0];
-      set.values[i] = set.metres[i] / s.wavelength;
+      set.values[i] = set.fdma ? set.metres[i] : set.metres[i] / s.wavelength;
     }
     set.covarianceMetres = gnss::doubleDifferenceCovariance(sdVariance);
-    set.covariance = set.covarianceMetres / (s.wavelength * s.wavelength);
+    set.covariance = set.fdma ? set.covarianceMetres : Eigen::MatrixXd(set.covarianceMetres / (s.wavelength * s.wavelength));
     set.slipFlag.assign(static_cast<std::size_t>(n), false);
     e.sets.push_back(set);
     session.epochs.push_back(e);
@@ -191,6 +197,40 @@ TEST(ImuInnovationScreen, StaticSceneFindsEachSlipOnItsOwnSatelliteAndTheReferen
   graph::ImuInnovationOptions strict;
   strict.maxInterval = 0.5;
   EXPECT_TRUE(graph::imuInnovations(problem, strict).empty());
+}
+
+// The same scene with GLONASS-like wavelengths (channels -7..6 apart): each innovation is in
+// metres, each candidate's jump in cycles of its own satellite (the reference's for a pivot slip).
+TEST(ImuInnovationScreen, FdmaWavelengthsGiveEachJumpInItsOwnSatellitesCycles) {
+  StaticScene scene = staticScene();
+  for (const int k : {1, -4, 5, -7, 6, 0}) scene.fdmaWavelengths.push_back(constants::kSpeedOfLight / (1602.0e6 + 0.5625e6 * k));
+  const graph::Session session = staticSession(scene, {{4, 2, 3.0, false}, {7, 0, -2.0, false}, {6, 3, 5.0, true}}, 10, 8);
+  const graph::ImuSession imu = staticImu(scene, 9.0);
+  graph::SessionProblemOptions options;
+  options.imu = &imu;
+  graph::SessionProblem problem(session, options);
+  for (auto& x : problem.states()) {
+    Eigen::Map<Eigen::Vector3d>(x.position) = scene.imuPosition;
+    Eigen::Map<Eigen::Vector3d>(x.velocity).setZero();
+    Eigen::Map<Eigen::Vector4d>(x.attitude) = Eigen::Quaterniond::Identity().coeffs();
+    Eigen::Map<ins::ImuBias>(x.bias).setZero();
+  }
+  const graph::ImuInnovationOptions screen;
+  for (const auto& d : graph::imuInnovations(problem, screen)) {
+    const std::size_t i = static_cast<std::size_t>(std::find(scene.sats.begin(), scene.sats.end(), d.sat) - scene.sats.begin());
+    EXPECT_DOUBLE_EQ(d.wavelength, scene.fdmaWavelengths[i]);
+    if (d.epoch != 4 && d.epoch != 6 && d.epoch != 7) EXPECT_LT(std::abs(d.innovation), 1e-4) << "epoch " << d.epoch;
+  }
+  const std::vector<SlipCandidate> found = graph::screenImuInnovations(problem, screen);
+  ASSERT_EQ(found.size(), 3u);
+  std::map<int, SlipCandidate> byEpoch;
+  for (const auto& c : found) byEpoch[c.epoch] = c;
+  const std::map<int, std::pair<std::size_t, double>> expected{{4, {2, 3.0}}, {6, {3, 5.0}}, {7, {0, -2.0}}};
+  for (const auto& [epoch, e] : expected) {
+    ASSERT_TRUE(byEpoch.count(epoch)) << "epoch " << epoch;
+    EXPECT_EQ(problem.arcs()[byEpoch[epoch].arc].sat, scene.sats[e.first]) << "epoch " << epoch;
+    EXPECT_NEAR(byEpoch[epoch].jumpCycles, e.second, 1e-3) << "epoch " << epoch;
+  }
 }
 
 // ---- sim_drive_a: a float solve per IMU selection, once, scored against slips_truth.csv. ----
