@@ -251,6 +251,11 @@ SessionReader::SessionReader(const io::SolveConfig& config, WarningLog& warnings
   session_.bands = selectBands(s.rover.header(), s.base.header(), config.systems, config.frequencies);
   if (session_.bands.empty())
     throw Error("rover and base track no carrier phase in common of the systems " + config.systems, config.rover);
+  if (session_.bands.size() == 1 && session_.bands.count('R'))
+    throw Error("GLONASS alone is not supported (systems: " + config.systems +
+                    "): its ambiguities stay float and the single-point solution that starts the states uses the "
+                    "other systems; add G, E, C or J",
+                config.path);
   session_.interval = s.rover.header().interval > 0 ? s.rover.header().interval : 0.0;
 
   gnss::SppOptions sppOptions;

@@ -6,6 +6,7 @@
 #include "solve_test_support.h"
 
 #include "slipguard/core/constants.h"
+#include "slipguard/core/error.h"
 #include "slipguard/core/frames.h"
 #include "slipguard/io/csv.h"
 
@@ -230,6 +231,19 @@ TEST(SolveGlonass, ConflictingChannelLeavesTheSatelliteOutWithACountedWarning) {
   EXPECT_EQ(r01, 0u);
   EXPECT_EQ(s.epochs, 301u);
   EXPECT_DOUBLE_EQ(s.fixRate, 1.0);
+}
+
+// Bad input: GLONASS alone (its ambiguities never fix, and the SPP that starts the states has
+// no system left) stops with a message that says so, not with a misleading one about ephemerides.
+TEST(SolveGlonass, GlonassAloneIsAClearError) {
+  SLIPGUARD_REQUIRE_SHARED(dir, "nagoya_static");
+  try {
+    solveYaml(nagoyaYaml(dir, "[R]", 2), "alone");
+    FAIL() << "solved with GLONASS alone";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("GLONASS alone is not supported"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("solve.yaml"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace
