@@ -166,10 +166,11 @@ std::optional<DoubleDifferenceEpoch> DoubleDifferencer::process(const Observatio
     groups_[key] = GroupState{ref, chosen};
 
     const GnssSystem system = static_cast<GnssSystem>(key.first);
+    const Candidate& refCandidate = common.at(ref);
+    // FDMA (GLONASS G1, G2): a wavelength per satellite, from its channel; else one for the group.
     const bool fdma = isFrequencyDivision(system, chosen.first);
     auto lambdaOf = [&](const Candidate& c) { return carrierWavelength(system, chosen.first, c.glonassChannel); };
-    const double lambda = fdma ? 0.0 : lambdaOf(common.at(ref));
-    const Candidate& refCandidate = common.at(ref);
+    const double lambda = fdma ? 0.0 : lambdaOf(refCandidate);
     for (DdObservable observable : {DdObservable::Code, DdObservable::Carrier, DdObservable::Doppler}) {
       DoubleDifferenceSet set;
       set.system = system;

@@ -63,7 +63,7 @@ AmbiguityFixing resolveBatchAmbiguities(SessionProblem& problem, const gnss::Amb
   for (const auto& f : problem.factors())
     if (f.kind == FactorKind::Carrier) components.join(f.arc, f.refArc);
   // Reference of each component: its longest arc (that may be fixed). Float-only arcs (half-cycle
-  // slips) link their component as any other but give no DD.
+  // slips; every GLONASS arc, FDMA: no integer DD) link their component as any other but give no DD.
   std::map<int, int> longest;
   for (const auto& arc : arcs) {
     if (arc.floatOnly) continue;

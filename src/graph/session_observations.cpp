@@ -68,8 +68,8 @@ bool usesBand(const std::map<char, std::vector<char>>& bands, char system, char 
   return it != bands.end() && std::find(it->second.begin(), it->second.end(), band) != it->second.end();
 }
 
-// GLONASS is left out of the single-point solution, which only starts the states (it would
-// need an inter-system clock of its own and its code biases vary with the channel).
+// GLONASS is left out of the single-point solution, which only starts the states: the other
+// systems start them well, and adding R to `systems` then changes nothing but the GLONASS factors.
 std::vector<gnss::GnssSystem> sppSystems(const std::string& systems) {
   std::vector<gnss::GnssSystem> out;
   for (char s : systems)

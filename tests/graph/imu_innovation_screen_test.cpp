@@ -219,7 +219,9 @@ TEST(ImuInnovationScreen, FdmaWavelengthsGiveEachJumpInItsOwnSatellitesCycles) {
   for (const auto& d : graph::imuInnovations(problem, screen)) {
     const std::size_t i = static_cast<std::size_t>(std::find(scene.sats.begin(), scene.sats.end(), d.sat) - scene.sats.begin());
     EXPECT_DOUBLE_EQ(d.wavelength, scene.fdmaWavelengths[i]);
-    if (d.epoch != 4 && d.epoch != 6 && d.epoch != 7) EXPECT_LT(std::abs(d.innovation), 1e-4) << "epoch " << d.epoch;
+    if (d.epoch != 4 && d.epoch != 6 && d.epoch != 7) {
+      EXPECT_LT(std::abs(d.innovation), 1e-4) << "epoch " << d.epoch;
+    }
   }
   const std::vector<SlipCandidate> found = graph::screenImuInnovations(problem, screen);
   ASSERT_EQ(found.size(), 3u);

@@ -27,11 +27,11 @@ struct AmbiguityArc {
   gnss::SatId sat;
   char band = '1';
   std::string code, baseCode;  // rover and base carrier codes
-  double wavelength = 0;       // m
+  double wavelength = 0;       // m, the satellite's own (GLONASS: of its channel)
   ArcStart start = ArcStart::First;
   std::optional<PreScreenFlag> preScreen;  // PreScreen: the screen that flagged it, its statistic and threshold
   int previous = -1;     // the arc of the same satellite and signal before this one (-1: none)
-  bool floatOnly = false;  // never fixed (its first carrier's floatOnly: a half-cycle slip)
+  bool floatOnly = false;  // never fixed (its first carrier's floatOnly: a half-cycle slip, or GLONASS)
   int firstEpoch = -1, lastEpoch = -1;  // session epoch indices, inclusive
   int epochs = 0;                       // epochs observed
   double value = 0;                     // cycles: the parameter block Ceres estimates
@@ -41,7 +41,8 @@ struct AmbiguityArc {
   /// both and cancels; what remains is N plus code noise over the arc).
   double initialValue() const { return initialCount > 0 ? initialSum / initialCount : 0.0; }
 
-  /// Fixing group: arcs of one system and signal pair have integer differences.
+  /// Fixing group: arcs of one system and signal pair have integer differences (not GLONASS's
+  /// FDMA arcs, which are float-only).
   std::string group() const { return std::string(1, sat.systemChar()) + code + "/" + baseCode; }
 };
 

@@ -69,7 +69,7 @@ struct CarrierSingleDifference {
   bool lossOfLock = false;     // LLI bit 0 at either receiver
   std::optional<PreScreenFlag> preScreen;  // the first pre-screen that flagged a slip here
   ArcLink link = ArcLink::Auto;
-  bool floatOnly = false;  // the arc starting here stays float (a half-cycle jump: not an integer)
+  bool floatOnly = false;  // the arc starting here stays float (a half-cycle jump, or GLONASS FDMA: not an integer)
 };
 
 struct SessionEpoch {
