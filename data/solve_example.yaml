@@ -17,7 +17,7 @@ mode: batch                              # batch (the whole session as one probl
 window_s: 10                             # sliding-window length (window mode)
 systems: [G, E, C, J]                    # GPS, Galileo, BeiDou, QZSS; add R for GLONASS (float ambiguities only)
 frequencies: 2                           # bands per system, the first N both receivers track of:
-                                         #   GPS/QZSS L1 L2 L5, Galileo E1 E5b E5a, BeiDou B1I B2I B3I
+                                         #   GPS/QZSS L1 L2 L5, Galileo E1 E5b E5a, BeiDou B1I B2I B3I, GLONASS G1 G2
 elevation_mask_deg: 15
 output_dir: ../demo_out/solve            # solution.pos, states.csv, residuals.csv, ambiguities.csv, slips.csv, summary.json
 

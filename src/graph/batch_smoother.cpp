@@ -43,11 +43,12 @@ bool marginalCovariances(SessionProblem& problem, const std::set<int>& fixedArcs
       continue;
     }
     // The antenna's, as its position is written: p + C l, the attitude's share through the arm.
+    const Eigen::MatrixXd S = covariance.matrix({s.position, s.attitude});
     const Eigen::Matrix<double, 3, 6> J = factors::antennaPositionTangentJacobian(s.attitude, problem.imuSession()->leverArm);
-    epochs[k].positionCovariance = J * covariance.matrix({s.position, s.attitude}) * J.transpose();
+    epochs[k].positionCovariance = J * S * J.transpose();
     // EigenQuaternionManifold's tangent is half the rotation vector (Plus multiplies by
     // [cos|d|, sin|d| d/|d|], a rotation by 2|d|): the rotation's covariance is four times it.
-    epochs[k].attitudeCovariance = 4.0 * covariance.block(s.attitude, s.attitude);
+    epochs[k].attitudeCovariance = 4.0 * S.bottomRightCorner<3, 3>();
     epochs[k].biasCovariance = covariance.block(s.bias, s.bias);
   }
   return true;

@@ -2,111 +2,64 @@
 
 #include "slipguard/core/error.h"
 
-#include <ceres/cost_function.h>
 #include <ceres/manifold.h>
 
 
 namespace slipguard::graph {
 
-BlockLayout::BlockLayout(const ceres::Problem& problem, std::vector<double*> blocksIn) : blocks(std::move(blocksIn)) {
-  for (double* b : blocks) {
-    if (!offset.emplace(b, size).second) throw Error("normal equations: a parameter block is listed twice");
-    size += problem.ParameterBlockTangentSize(b);
-  }
-}
-
 NormalEquationsBuilder::NormalEquationsBuilder(const ceres::Problem& problem, const BlockLayout& layout)
-    : problem_(problem), size_(layout.size) {
-  std::vector<ceres::ResidualBlockId> ids;
-  problem.GetResidualBlocks(&ids);
-  std::vector<double*> touched;
-  terms_.reserve(ids.size());
-  for (const auto id : ids) {
-    Term t;
-    t.id = id;
-    t.residuals = problem.GetCostFunctionForResidualBlock(id)->num_residuals();
-    problem.GetParameterBlocksForResidualBlock(id, &touched);
-    for (double* b : touched) {
-      if (problem.IsParameterBlockConstant(b)) {
-        t.at.push_back(-1);
-        t.width.push_back(0);
-        continue;
-      }
-      const auto it = layout.offset.find(b);
-      if (it == layout.offset.end()) throw Error("normal equations: a residual block touches a block not in the layout");
-      t.at.push_back(it->second);
-      t.width.push_back(problem.ParameterBlockTangentSize(b));
-    }
-    terms_.push_back(std::move(t));
-  }
-}
+    : size_(layout.size), blocks_(problem, layout) {}
 
-// H += j^T j and g += j^T r for a residual block of one row (j: its row, block by block).
-void NormalEquationsBuilder::addRankOne(NormalEquations& ne, const Term& t, const std::vector<double*>& rows,
-                                        double residual) {
+namespace {
+
+using Term = ResidualBlocks::Term;
+
+// H += j^T j and g += j^T r for a residual block of one row (j: its row, term by term).
+void addRankOne(NormalEquations& ne, const Term* terms, std::size_t n, const double* const* rows, double residual) {
   double* H = ne.H.data();
   const Eigen::Index ld = ne.H.rows();
-  for (std::size_t a = 0; a < t.at.size(); ++a) {
-    if (t.at[a] < 0) continue;
+  for (std::size_t a = 0; a < n; ++a) {
     const double* ja = rows[a];
-    for (Eigen::Index i = 0; i < t.width[a]; ++i) ne.g[t.at[a] + i] += ja[i] * residual;
-    for (std::size_t b = a; b < t.at.size(); ++b) {  // the upper triangle: row block <= column block
-      if (t.at[b] < 0) continue;
-      const bool aFirst = t.at[a] <= t.at[b];
-      const std::size_t lo = aFirst ? a : b, hi = aFirst ? b : a;
+    for (int i = 0; i < terms[a].width; ++i) ne.g[terms[a].column + i] += ja[i] * residual;
+    for (std::size_t b = a; b < n; ++b) {  // the upper triangle: row block <= column block
+      const std::size_t lo = terms[a].column <= terms[b].column ? a : b, hi = lo == a ? b : a;
       const double *jlo = rows[lo], *jhi = rows[hi];
-      for (Eigen::Index c = 0; c < t.width[hi]; ++c) {
-        double* column = H + (t.at[hi] + c) * ld + t.at[lo];
-        for (Eigen::Index r = 0; r < t.width[lo]; ++r) column[r] += jlo[r] * jhi[c];
+      for (int c = 0; c < terms[hi].width; ++c) {
+        double* column = H + (terms[hi].column + c) * ld + terms[lo].column;
+        for (int r = 0; r < terms[lo].width; ++r) column[r] += jlo[r] * jhi[c];
       }
     }
   }
 }
+
+}  // namespace
 
 NormalEquations NormalEquationsBuilder::build() const {
   using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
   NormalEquations ne;
   ne.H = Eigen::MatrixXd::Zero(size_, size_);
   ne.g = Eigen::VectorXd::Zero(size_);
-  // One scratch buffer for every residual block's Jacobians (no allocation per block).
-  std::vector<double> scratch;
-  std::vector<double*> pointers;
-  std::vector<Eigen::Map<const RowMajor>> jacobians;
-  for (const Term& t : terms_) {
-    const std::size_t n = t.at.size();
-    std::size_t need = t.residuals;
-    for (std::size_t k = 0; k < n; ++k) need += static_cast<std::size_t>(t.residuals * t.width[k]);
-    if (scratch.size() < need) scratch.resize(2 * need);
-    double* next = scratch.data() + t.residuals;  // the residuals first
-    pointers.assign(n, nullptr);
-    jacobians.clear();
-    for (std::size_t k = 0; k < n; ++k) {
-      jacobians.emplace_back(next, t.residuals, t.width[k]);
-      if (t.at[k] >= 0) pointers[k] = next;
-      next += t.residuals * t.width[k];
+  ne.cost = blocks_.evaluate([&](const ResidualBlocks::Residual& r, const double* residual, const double* const* jacobians) {
+    const Term* terms = blocks_.termsOf(r);
+    const std::size_t n = r.termCount;
+    if (r.rows == 1) {  // the DD factors (most blocks): rank-one updates by hand
+      addRankOne(ne, terms, n, jacobians, residual[0]);
+      return;
     }
-    double cost = 0.0;
-    if (!problem_.EvaluateResidualBlock(t.id, true, &cost, scratch.data(), pointers.data()))
-      throw Error("normal equations: a residual block could not be evaluated at the current values");
-    ne.cost += cost;
-    if (t.residuals == 1) {  // the DD factors (most blocks): rank-one updates by hand
-      addRankOne(ne, t, pointers, scratch[0]);
-      continue;
-    }
-    const Eigen::Map<const Eigen::VectorXd> residuals(scratch.data(), t.residuals);
+    const Eigen::Map<const Eigen::VectorXd> residuals(residual, r.rows);
     // The upper triangle only (mirrored at the end); lazyProduct: these are 1-15 rows, where
     // Eigen's general product costs more in set-up than in arithmetic.
     for (std::size_t a = 0; a < n; ++a) {
-      if (t.at[a] < 0) continue;
-      ne.g.segment(t.at[a], t.width[a]).noalias() += jacobians[a].transpose().lazyProduct(residuals);
+      const Eigen::Map<const RowMajor> ja(jacobians[a], r.rows, terms[a].width);
+      ne.g.segment(terms[a].column, terms[a].width).noalias() += ja.transpose().lazyProduct(residuals);
       for (std::size_t b = a; b < n; ++b) {
-        if (t.at[b] < 0) continue;
-        const std::size_t lo = t.at[a] <= t.at[b] ? a : b, hi = lo == a ? b : a;
-        ne.H.block(t.at[lo], t.at[hi], t.width[lo], t.width[hi]).noalias() +=
-            jacobians[lo].transpose().lazyProduct(jacobians[hi]);
+        const std::size_t lo = terms[a].column <= terms[b].column ? a : b, hi = lo == a ? b : a;
+        const Eigen::Map<const RowMajor> jlo(jacobians[lo], r.rows, terms[lo].width), jhi(jacobians[hi], r.rows, terms[hi].width);
+        ne.H.block(terms[lo].column, terms[hi].column, terms[lo].width, terms[hi].width).noalias() +=
+            jlo.transpose().lazyProduct(jhi);
       }
     }
-  }
+  });
   ne.H = ne.H.selfadjointView<Eigen::Upper>();
   return ne;
 }

@@ -43,9 +43,6 @@ SessionProblem::SessionProblem(const Session& session, const SessionProblemOptio
   po.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
   po.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
   po.enable_fast_removal = hasImu();  // re-integrated IMU factors are replaced
-  // Every block is added by epoch_factors.cpp with its factor's sizes (tested there): Ceres'
-  // per-residual checks (duplicate and size checks) cost a tenth of each rebuild.
-  po.disable_all_safety_checks = true;
   problem_ = std::make_unique<ceres::Problem>(po);
   if (warmStart && warmStart->states_.size() != session.epochs.size())
     throw Error("warm start from a problem of another session (" + std::to_string(warmStart->states_.size()) +

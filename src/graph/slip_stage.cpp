@@ -107,7 +107,7 @@ std::vector<ArcBreak> arcBreaks(const SessionProblem& problem,
       default: b.why = {"gap", gap, maxGap}; break;
     }
     // GLONASS FDMA: the jump between two arcs is no integer to repair; the new arc stays float.
-    b.tried = gap <= maxRepairGap && !gnss::isFrequencyDivision(arc.sat.system, arc.code);
+    b.tried = gap <= maxRepairGap && !arc.fdma();
     out.push_back(b);
   }
   return out;

@@ -144,7 +144,7 @@ void writeAmbiguitiesCsv(std::ostream& out, const SessionProblem& problem, const
     const int ref = fixing.refOf.empty() ? arc.id : fixing.refOf[static_cast<std::size_t>(arc.id)];
     out << ref << ',';
     const auto it = ddOf.find(arc.id);
-    if (gnss::isFrequencyDivision(arc.sat.system, arc.code)) {
+    if (arc.fdma()) {
       out << ",,";  // GLONASS FDMA: float only, and no DD in cycles (a wavelength per satellite)
     } else if (it != ddOf.end()) {
       std::snprintf(buf, sizeof buf, "%.4f,%.4f,", it->second->floatValue, it->second->sigma);

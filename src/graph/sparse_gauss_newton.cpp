@@ -10,11 +10,11 @@ namespace slipguard::graph {
 GaussNewtonRun sparseGaussNewton(ceres::Problem& problem, const std::vector<double*>& order, double tolerance,
                                  int maxIterations) {
   GaussNewtonRun run;
-  const BlockLayout layout(problem, order);  // the same columns as the normal equations'
   std::vector<double> before;
   double costBefore = 0.0;
   Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Upper, Eigen::NaturalOrdering<int>> factor;
   SparseNormalEquationsBuilder normalEquations(problem, order);  // the same factors at every step
+  const BlockLayout& layout = normalEquations.layout();
   for (int iteration = 0; iteration <= maxIterations; ++iteration) {
     const SparseNormalEquations& ne = normalEquations.evaluate();
     if (iteration == 0) run.initialCost = ne.cost;

@@ -84,7 +84,7 @@ void writeWindowArcs(std::ostream& out, const WindowSmoother& smoother) {
     out << arc.id << ',' << arc.sat.toString() << ',' << arc.code << ',' << arc.baseCode << ',' << first.toString()
         << ',' << last.toString() << ',' << arc.epochs << ',' << toString(arc.start) << ',' << ref << ',';
     // GLONASS FDMA: float only, and no DD in cycles (a wavelength per satellite).
-    if (gnss::isFrequencyDivision(arc.sat.system, arc.code)) out << ",,";
+    if (arc.fdma()) out << ",,";
     else out << buf << ",,";
     if (ref != arc.id) out << std::llround(dd);
     out << '\n';

@@ -217,8 +217,14 @@ TEST(ImuInnovationScreen, FdmaWavelengthsGiveEachJumpInItsOwnSatellitesCycles) {
   }
   const graph::ImuInnovationOptions screen;
   for (const auto& d : graph::imuInnovations(problem, screen)) {
-    const std::size_t i = static_cast<std::size_t>(std::find(scene.sats.begin(), scene.sats.end(), d.sat) - scene.sats.begin());
+    const auto indexOf = [&](const gnss::SatId& sat) {
+      return static_cast<std::size_t>(std::find(scene.sats.begin(), scene.sats.end(), sat) - scene.sats.begin());
+    };
+    const std::size_t i = indexOf(d.sat), pivot = indexOf(d.pivot);
+    ASSERT_LT(i, scene.sats.size());
+    ASSERT_LT(pivot, scene.sats.size());
     EXPECT_DOUBLE_EQ(d.wavelength, scene.fdmaWavelengths[i]);
+    EXPECT_DOUBLE_EQ(d.pivotWavelength, scene.fdmaWavelengths[pivot]);
     if (d.epoch != 4 && d.epoch != 6 && d.epoch != 7) {
       EXPECT_LT(std::abs(d.innovation), 1e-4) << "epoch " << d.epoch;
     }

@@ -141,7 +141,8 @@ TEST(SolveSharedData, GeonetWithTenDegreeMaskFixesEveryEpochWithin3cm) {
     const auto rtklib = runRtklib(testSubfolder("geonet_rtklib10"), "forward", 1, 2, base, dir + "/07590920.05o",
                                   dir + "/30400920.05o", dir + "/07590920.05n", 10);
     const FixedEpochs r = fixedEpochsOf("geonet mask 10, RTKLIB forward", rtklib, kGeonetRoverTruth);
-    EXPECT_GE(f.fixed, r.fixed);
+    EXPECT_GT(f.fixed, r.fixed);
+    EXPECT_LT(f.worstFixedError, r.worstFixedError);
   }
 }
 

@@ -1,7 +1,9 @@
 // The builder's H, g and cost against a dense assembly written out plainly here (every residual
 // block's tangent-space Jacobian from Ceres, J^T J summed into a dense matrix), on the small
-// problem of small_problem.h (quaternion manifold, robust losses, a constant block), in two
-// block orders, and again after the values move (the pattern gathered once stays right).
+// problem of small_problem.h (quaternion manifold, robust losses, a constant block) with two
+// more residual shapes (a constant block before a free one; three free blocks, as a DD carrier
+// factor has), in two block orders, and again after the values move (the pattern gathered once
+// stays right); H's row indices ascend in every column, as the sparse LDL^T needs.
 #include "slipguard/graph/sparse_normal_equations.h"
 
 #include "slipguard/core/error.h"
@@ -52,6 +54,29 @@ Dense denseNormalEquations(const ceres::Problem& problem, const std::vector<doub
   return d;
 }
 
+// r = (a + b - c - m) / s: three Euclidean blocks in one residual block.
+struct Triple {
+  Eigen::Vector3d m;
+  template <typename T>
+  bool operator()(const T* a, const T* b, const T* c, T* r) const {
+    for (int k = 0; k < 3; ++k) r[k] = (a[k] + b[k] - c[k] - m[k]) / 0.5;
+    return true;
+  }
+};
+
+void addShapes(Fixture& f) {
+  f.problem.AddResidualBlock(new ceres::AutoDiffCostFunction<test_problems::Range, 1, 3, 3>(new test_problems::Range{9.0, 0.3}),
+                             nullptr, f.fixed, f.b1);
+  f.problem.AddResidualBlock(new ceres::AutoDiffCostFunction<Triple, 3, 3, 3, 3>(new Triple{Eigen::Vector3d(5.0, -7.0, 3.0)}),
+                             new ceres::CauchyLoss(1.0), f.b2, f.p, f.b1);
+}
+
+void expectAscendingRows(const Eigen::SparseMatrix<double>& H) {
+  for (Eigen::Index c = 0; c < H.outerSize(); ++c)
+    for (int i = H.outerIndexPtr()[c] + 1; i < H.outerIndexPtr()[c + 1]; ++i)
+      EXPECT_LT(H.innerIndexPtr()[i - 1], H.innerIndexPtr()[i]) << "column " << c;
+}
+
 void expectEqual(const SparseNormalEquations& ne, const Dense& d) {
   const Eigen::MatrixXd upper = Eigen::MatrixXd(ne.H);
   const Eigen::MatrixXd expected = d.H.triangularView<Eigen::Upper>();
@@ -63,10 +88,12 @@ void expectEqual(const SparseNormalEquations& ne, const Dense& d) {
 TEST(SparseNormalEquations, EqualTheDenseAssemblyAtEveryStep) {
   for (const bool robust : {false, true}) {
     Fixture f(robust);
+    addShapes(f);
     for (const std::vector<double*>& order :
          {std::vector<double*>{f.p, f.q, f.b1, f.b2}, std::vector<double*>{f.b2, f.q, f.b1, f.p}}) {
       SparseNormalEquationsBuilder builder(f.problem, order);
       expectEqual(builder.evaluate(), denseNormalEquations(f.problem, order));
+      expectAscendingRows(builder.current().H);
       f.p[0] += 0.3, f.b1[2] -= 0.2;  // new values, the same factors
       expectEqual(builder.evaluate(), denseNormalEquations(f.problem, order));
       EXPECT_EQ(builder.current().column.at(order[1]).second, 3);  // the quaternion's tangent size

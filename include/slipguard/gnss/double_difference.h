@@ -48,7 +48,7 @@ enum class DdObservable { Code, Carrier, Doppler };
 struct DoubleDifferenceOptions {
   double elevationMask = 15.0 * 3.14159265358979323846 / 180.0;  // rad
   std::string systems = "GECJ";  // systems to difference
-  std::map<int, int> glonassChannels;  // GLONASS slot -> frequency channel k (-7..6)
+  std::map<int, int> glonassChannels;  // GLONASS slot -> frequency channel k (-7..6; older files up to 13)
   // sigma^2(el) = a^2 + b^2 / sin^2(el) of one undifferenced observation.
   double codeSigmaA = 0.3, codeSigmaB = 0.3;          // m
   double carrierSigmaA = 0.003, carrierSigmaB = 0.003;  // m

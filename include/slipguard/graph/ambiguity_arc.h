@@ -44,6 +44,8 @@ struct AmbiguityArc {
   /// Fixing group: arcs of one system and signal pair have integer differences (not GLONASS's
   /// FDMA arcs, which are float-only).
   std::string group() const { return std::string(1, sat.systemChar()) + code + "/" + baseCode; }
+  /// GLONASS FDMA: a wavelength of its own, so its DDs are no integers (float-only, no repair).
+  bool fdma() const { return gnss::isFrequencyDivision(sat.system, code); }
 };
 
 class AmbiguityArcs {

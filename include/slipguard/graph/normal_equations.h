@@ -9,25 +9,15 @@
 // (a new program and CRS structure per call) and a sparse J^T J took 2 ms, and a Ceres solve
 // spent most of each epoch building its structures and running a supernodal factorisation
 // through BLAS on what is a small, nearly dense system (graph/window_smoother.cpp).
+#include "slipguard/graph/residual_blocks.h"
+
 #include <Eigen/Core>
 
 #include <ceres/problem.h>
 
-#include <unordered_map>
 #include <vector>
 
 namespace slipguard::graph {
-
-/// The columns: `blocks` in order (every non-constant block of the problem, each once), each
-/// at the running sum of the tangent sizes before it.
-struct BlockLayout {
-  std::vector<double*> blocks;
-  std::unordered_map<const double*, Eigen::Index> offset;
-  Eigen::Index size = 0;
-
-  BlockLayout() = default;
-  BlockLayout(const ceres::Problem& problem, std::vector<double*> blocks);
-};
 
 struct NormalEquations {
   Eigen::MatrixXd H;  // J^T J
@@ -46,16 +36,8 @@ class NormalEquationsBuilder {
   NormalEquations build() const;
 
  private:
-  struct Term {
-    ceres::ResidualBlockId id;
-    int residuals = 0;
-    std::vector<Eigen::Index> at, width;  // per parameter block of the residual; at < 0: constant
-  };
-  static void addRankOne(NormalEquations& ne, const Term& t, const std::vector<double*>& rows, double residual);
-
-  const ceres::Problem& problem_;
   Eigen::Index size_ = 0;
-  std::vector<Term> terms_;
+  ResidualBlocks blocks_;
 };
 
 /// One build (NormalEquationsBuilder(problem, layout).build()).

@@ -28,8 +28,9 @@ class SessionProblem;
 class SparseCovariance {
  public:
   /// `order`: the problem's non-constant parameter blocks in elimination order (each once;
-  /// constant blocks get no column). Throws slipguard::Error when a residual block touches a
-  /// non-constant block not listed, or cannot be evaluated at the current values.
+  /// constant blocks get no column). Throws slipguard::Error as SparseNormalEquationsBuilder
+  /// does (a block listed twice or constant, a non-constant block missing, a residual block
+  /// that cannot be evaluated at the current values).
   SparseCovariance(const ceres::Problem& problem, const std::vector<double*>& order);
 
   /// False when H is not positive definite (a direction the factors leave free).

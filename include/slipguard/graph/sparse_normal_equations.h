@@ -7,12 +7,14 @@
 // gathers what does not change once: each residual block's parameter blocks and columns, the
 // pattern of H (a band in a time order: sparse_covariance.h's timeOrder) and, for every pair of
 // blocks a residual block couples, where their product lands in H's compressed columns. A step
-// then evaluates the residual blocks and adds into H's values in place: no hash look-up, no
-// triplets, no allocation.
+// then evaluates the residual blocks (residual_blocks.h) and adds into H's values in place: no
+// hash look-up, no triplets, no allocation.
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
 
 #include <ceres/problem.h>
+
+#include "slipguard/graph/residual_blocks.h"
 
 #include <unordered_map>
 #include <utility>
@@ -31,38 +33,27 @@ class SparseNormalEquationsBuilder {
  public:
   /// `order`: the problem's non-constant parameter blocks, each once (constant blocks get no
   /// column). Throws slipguard::Error when a block is listed twice, a constant block is listed,
-  /// or a residual block touches a non-constant block not listed. The problem's residual blocks and their constant blocks
-  /// must not change while the builder is used.
+  /// or a residual block touches a non-constant block not listed. The problem's residual blocks
+  /// and their constant blocks must not change while the builder is used.
   SparseNormalEquationsBuilder(const ceres::Problem& problem, const std::vector<double*>& order);
 
   /// Assembles at the problem's current values. Throws slipguard::Error when a residual block
   /// cannot be evaluated there.
   const SparseNormalEquations& evaluate();
-  const SparseNormalEquations& current() const { return out_; }
+  const SparseNormalEquations& current() const { return out_; }  // zero before the first evaluate()
+  /// The last assembly, moved out (the builder is done with).
+  SparseNormalEquations take() && { return std::move(out_); }
+
+  /// The columns (the order given).
+  const BlockLayout& layout() const { return layout_; }
 
  private:
-  struct Residual {
-    ceres::ResidualBlockId id;
-    int rows, parameterCount;
-    std::size_t firstTerm, termCount;  // into terms_: its non-constant parameter blocks
-    std::size_t firstPair;             // into pairOf_: one per pair of its terms (a <= b)
-  };
-  struct Term {
-    int slot;   // the parameter block's place in the residual block
-    int block;  // its place in `order`
-  };
-
-  const ceres::Problem& problem_;
+  BlockLayout layout_;
+  ResidualBlocks blocks_;
   SparseNormalEquations out_;
-  std::vector<Eigen::Index> first_;  // per block: first column
-  std::vector<int> width_;           // per block: tangent size
-  std::vector<Residual> residuals_;
-  std::vector<Term> terms_;
-  std::vector<int> pairOf_;  // per residual pair: the block pair
+  std::vector<int> pairOf_;  // per pair of a residual block's terms, in evaluate()'s order: the block pair
   std::vector<int> starts_;  // per block pair, per column of its later block: H's value index of its first row
   std::vector<std::size_t> startsOf_;  // per block pair: its first entry in starts_
-  std::vector<double> scratch_;        // one residual block's residuals and Jacobians
-  std::vector<double*> jacobians_;
 };
 
 /// One assembly (a builder used once).
