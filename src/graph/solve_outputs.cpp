@@ -5,6 +5,7 @@
 #include "slipguard/io/atomic_file.h"
 #include "slipguard/io/pos_file.h"
 
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -17,6 +18,15 @@ std::string fmt(const char* format, double v) {
   char buf[64];
   std::snprintf(buf, sizeof buf, format, v);
   return buf;
+}
+
+// Appends v as printf's %.<precision>g or %.<precision>f would (std::to_chars is specified to
+// give the same characters): residuals.csv has a row per factor, where snprintf was a twentieth
+// of the solve.
+void appendNumber(std::string& line, double v, std::chars_format format, int precision) {
+  char buf[64];
+  const auto end = std::to_chars(buf, buf + sizeof buf, v, format, precision).ptr;
+  line.append(buf, end);
 }
 
 }  // namespace
@@ -94,7 +104,7 @@ void writeResidualsCsv(std::ostream& out, const SessionProblem& problem) {
   out << "gpst,factor,sat,ref_sat,signal,residual,sigma,normalized,robust_weight,arc\n";
   std::vector<std::string> times;  // formatted once per epoch, not once per factor
   for (const auto& s : problem.states()) times.push_back(s.time.toString());
-  char buf[160];
+  std::string numbers;
   for (const auto& f : problem.factors()) {
     const FactorResidual r = problem.evaluate(f);
     const bool pair = f.kind == FactorKind::Code || f.kind == FactorKind::Carrier || f.kind == FactorKind::Doppler ||
@@ -102,8 +112,11 @@ void writeResidualsCsv(std::ostream& out, const SessionProblem& problem) {
     const bool single = f.kind == FactorKind::AmbiguityPrior;
     out << times[static_cast<std::size_t>(f.epoch)] << ',' << toString(f.kind) << ','
         << (pair || single ? f.sat.toString() : "") << ',' << (pair ? f.ref.toString() : "") << ',' << f.signal;
-    std::snprintf(buf, sizeof buf, ",%.6g,%.6g,%.4f,%.4f,", r.residual, f.sigma, r.normalized, r.weight);
-    out << buf;
+    numbers.clear();
+    for (const double v : {r.residual, f.sigma}) numbers += ',', appendNumber(numbers, v, std::chars_format::general, 6);
+    for (const double v : {r.normalized, r.weight}) numbers += ',', appendNumber(numbers, v, std::chars_format::fixed, 4);
+    numbers += ',';
+    out << numbers;
     if (f.arc >= 0) out << f.arc;
     out << '\n';
   }
