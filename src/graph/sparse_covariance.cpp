@@ -4,7 +4,6 @@
 #include "slipguard/graph/session_problem.h"
 
 #include <algorithm>
-#include <cstdint>
 
 namespace slipguard::graph {
 

@@ -25,7 +25,7 @@ struct ExpThenLog {
 };
 
 TEST(RotationMath, MatchesCoreAndInvertsItself) {
-  for (const Eigen::Vector3d phi : {Eigen::Vector3d(0.3, -1.2, 0.7), Eigen::Vector3d(1e-9, 0, -2e-9),
+  for (const Eigen::Vector3d& phi : {Eigen::Vector3d(0.3, -1.2, 0.7), Eigen::Vector3d(1e-9, 0, -2e-9),
                                     Eigen::Vector3d(0, 0, 3.0)}) {
     const Eigen::Quaterniond q = autodiffQuaternionExp<double>(phi);
     EXPECT_LT(quaternionLog(q.conjugate() * quaternionExp(phi)).norm(), 1e-12) << phi.transpose();

@@ -48,11 +48,11 @@ TEST(SolutionScoring, SlipMatching) {
                                       {GpsTime(30, 0), "C23", "L2I", 7, 1, "reacquisition"},
                                       {GpsTime(40, 0), "G07", "L2W", 2, 0, "injected"}};
   std::vector<io::SlipDecision> d(5);
-  d[0] = {GpsTime(10, 0), "G05", "L1C", "robust", "repaired", 9, 3, 3.1, 3L};    // exact
-  d[1] = {GpsTime(20, 0.2), "E11", "L5Q", "gf", "repaired", 9, 3, -2.0, -2L};    // detected, wrong repair
-  d[2] = {GpsTime(30, 0), "C23", "L2I", "lli", "new_arc", 9, 3, 0, {}};         // reacquisition: not false
-  d[3] = {GpsTime(50, 0), "G09", "L1C", "robust", "new_arc", 9, 3, 0, {}};      // false alarm
-  d[4] = {GpsTime(40, 0), "G07", "L2W", "robust", "rejected", 9, 3, 0, {}};     // cleared: G07 missed
+  d[0] = {GpsTime(10, 0), "G05", "L1C", "robust", "repaired", 9, 3, 3.1, 3L, ""};    // exact
+  d[1] = {GpsTime(20, 0.2), "E11", "L5Q", "gf", "repaired", 9, 3, -2.0, -2L, ""};    // detected, wrong repair
+  d[2] = {GpsTime(30, 0), "C23", "L2I", "lli", "new_arc", 9, 3, 0, {}, ""};         // reacquisition: not false
+  d[3] = {GpsTime(50, 0), "G09", "L1C", "robust", "new_arc", 9, 3, 0, {}, ""};      // false alarm
+  d[4] = {GpsTime(40, 0), "G07", "L2W", "robust", "rejected", 9, 3, 0, {}, ""};     // cleared: G07 missed
   const auto s = io::scoreSlips(d, truth);
   EXPECT_EQ(s.injected, 3u);
   EXPECT_EQ(s.detected, 2u);
@@ -80,11 +80,11 @@ TEST(SolutionScoring, SlipScoresBySize) {
                                             {GpsTime(14, 0), "C23", "L2I", -9, 0, "injected"},
                                             {GpsTime(15, 0), "C25", "L2I", 3, 1, "reacquisition"}};
   std::vector<io::SlipDecision> d(5);
-  d[0] = {GpsTime(10, 0), "G05", "L1C", "gf", "repaired", 9, 3, 1.1, 1L};     // 1: exact
-  d[1] = {GpsTime(12, 0), "G09", "L2W", "gf", "repaired", 9, 3, -3.0, -3L};   // 2: wrong repair
-  d[2] = {GpsTime(13, 0), "E11", "L5Q", "gf", "new_arc", 9, 3, 4.2, {}};      // 3-5: new arc
-  d[3] = {GpsTime(14, 0), "C23", "L2I", "gf", "repaired", 9, 3, -9.0, -9L};   // >5: exact
-  d[4] = {GpsTime(15, 0), "C25", "L2I", "lli", "repaired", 9, 3, 3.0, 3L};    // reacquisition
+  d[0] = {GpsTime(10, 0), "G05", "L1C", "gf", "repaired", 9, 3, 1.1, 1L, ""};     // 1: exact
+  d[1] = {GpsTime(12, 0), "G09", "L2W", "gf", "repaired", 9, 3, -3.0, -3L, ""};   // 2: wrong repair
+  d[2] = {GpsTime(13, 0), "E11", "L5Q", "gf", "new_arc", 9, 3, 4.2, {}, ""};      // 3-5: new arc
+  d[3] = {GpsTime(14, 0), "C23", "L2I", "gf", "repaired", 9, 3, -9.0, -9L, ""};   // >5: exact
+  d[4] = {GpsTime(15, 0), "C25", "L2I", "lli", "repaired", 9, 3, 3.0, 3L, ""};    // reacquisition
   const auto s = io::scoreSlips(d, truth);
   const std::size_t injected[4] = {2, 1, 1, 1}, detected[4] = {1, 1, 1, 1}, exact[4] = {1, 0, 0, 1};
   for (int c = 0; c < 4; ++c) {
@@ -116,9 +116,9 @@ TEST(SolutionScoring, ReacquisitionsByOutageWhereKnown) {
                                             {GpsTime(30, 0), "G11", "L1C", 77, 1, "reacquisition"},
                                             {GpsTime(40, 0), "G13", "L1C", 3, 0, "injected"}};
   std::vector<io::SlipDecision> d(3);
-  d[0] = {GpsTime(10, 0), "G05", "L1C", "lli", "repaired", 9, 3, 123456.1, 123456L};  // exact
-  d[1] = {GpsTime(10, 0), "G07", "L1C", "lli", "new_arc", 9, 3, 0, {}};                // detected
-  d[2] = {GpsTime(20, 0), "G09", "L2W", "lli", "repaired", 9, 3, 4243, 4243L};         // wrong integer
+  d[0] = {GpsTime(10, 0), "G05", "L1C", "lli", "repaired", 9, 3, 123456.1, 123456L, ""};  // exact
+  d[1] = {GpsTime(10, 0), "G07", "L1C", "lli", "new_arc", 9, 3, 0, {}, ""};                // detected
+  d[2] = {GpsTime(20, 0), "G09", "L2W", "lli", "repaired", 9, 3, 4243, 4243L, ""};         // wrong integer
   const io::OutageLookup outage = [](const io::SlipTruth& s) -> std::optional<double> {
     if (s.sat == "G11") return std::nullopt;
     return s.time == GpsTime(10, 0) ? 2.0 : 8.0;
