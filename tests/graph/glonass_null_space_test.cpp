@@ -51,9 +51,7 @@ Jacobians jacobiansOf(graph::SessionProblem& problem) {
 TEST(GlonassNullSpace, MetreShiftIsTheNullSpaceAndThePriorsRemoveIt) {
   SLIPGUARD_REQUIRE_SHARED(dir, "nagoya_static");
   const std::string scratch = testSubfolder("gr");
-  writeFile(scratch + "/solve.yaml", "rover: " + dir + "/rover.obs\nbase: " + dir + "/base.obs\nnav: [" + dir +
-                                         "/base.nav]\nbase_position_llh: [35.134707705, 136.977577939, 104.853]\n"
-                                         "systems: [G, R]\nfrequencies: 1\n");
+  writeFile(scratch + "/solve.yaml", nagoyaYaml(dir, "[G, R]", 1));
   const io::SolveConfig config = io::readSolveConfig(scratch + "/solve.yaml");
   WarningLog warnings;
   warnings.setSink(nullptr);

@@ -18,19 +18,7 @@
 namespace slipguard::test {
 namespace {
 
-const Eigen::Vector3d kNagoyaRover =
-    geodeticToEcef({35.13469901 * constants::kDegToRad, 136.97757549 * constants::kDegToRad, 104.8626});
-
-std::string nagoyaYaml(const std::string& dir, const std::string& systems, int frequencies) {
-  return "rover: " + dir + "/rover.obs\nbase: " + dir + "/base.obs\nnav: [" + dir +
-         "/base.nav]\nbase_position_llh: [35.134707705, 136.977577939, 104.853]\nsystems: " + systems +
-         "\nfrequencies: " + std::to_string(frequencies) + "\n";
-}
-
-void print(const std::string& name, const io::AccuracyScore& s) {
-  std::cout << name << ": " << s.epochs << " epochs, fix " << 100.0 * s.fixRate << " %, h rms " << s.horizontalRms * 1e3
-            << " mm, v rms " << s.verticalRms * 1e3 << " mm\n";
-}
+const Eigen::Vector3d kNagoyaRover = nagoyaRoverTruth();
 
 // The DD factors of residuals.csv of one system: count and RMS of the normalised residual per
 // kind, and the carrier signals.
@@ -110,8 +98,8 @@ TEST(SolveGlonass, NagoyaDualFrequencyWithAndWithoutGlonass) {
   const auto a = scoreAgainstPoint(solutionOf(solveYaml(nagoyaYaml(dir, "[G, E, C, J]", 2), "gecj", &without)), kNagoyaRover);
   const auto config = solveYaml(nagoyaYaml(dir, "[G, R, E, C, J]", 2), "grecj", &with);
   const auto b = scoreAgainstPoint(solutionOf(config), kNagoyaRover);
-  print("nagoya G+E+C+J L1+L2", a);
-  print("nagoya G+R+E+C+J L1+L2", b);
+  printScore("nagoya G+E+C+J L1+L2", a);
+  printScore("nagoya G+R+E+C+J L1+L2", b);
   EXPECT_NEAR(a.horizontalRms, 0.00125, 0.00005);
   EXPECT_NEAR(a.verticalRms, 0.00183, 0.00005);
   EXPECT_EQ(b.epochs, 301u);
@@ -135,8 +123,8 @@ TEST(SolveGlonass, NagoyaL1OnlyWithGlonass) {
   const auto a = scoreAgainstPoint(solutionOf(solveYaml(nagoyaYaml(dir, "[G, E, C, J]", 1), "gecj1")), kNagoyaRover);
   const auto config = solveYaml(nagoyaYaml(dir, "[G, R, E, C, J]", 1), "grecj1", &with);
   const auto b = scoreAgainstPoint(solutionOf(config), kNagoyaRover);
-  print("nagoya G+E+C+J L1", a);
-  print("nagoya G+R+E+C+J L1", b);
+  printScore("nagoya G+E+C+J L1", a);
+  printScore("nagoya G+R+E+C+J L1", b);
   EXPECT_DOUBLE_EQ(a.fixRate, 1.0);
   EXPECT_NEAR(a.horizontalRms, 0.00140, 0.00005);
   EXPECT_NEAR(a.verticalRms, 0.00191, 0.00005);
@@ -155,7 +143,7 @@ TEST(SolveGlonass, NagoyaWindowWithGlonass) {
   SLIPGUARD_REQUIRE_SHARED(dir, "nagoya_static");
   const auto config = solveYaml(nagoyaYaml(dir, "[G, R, E, C, J]", 2) + "mode: window\n", "window");
   const auto head = scoreAgainstPoint(solutionOf(config), kNagoyaRover);
-  print("nagoya window G+R+E+C+J L1+L2 head", head);
+  printScore("nagoya window G+R+E+C+J L1+L2 head", head);
   EXPECT_EQ(head.epochs, 301u);
   EXPECT_DOUBLE_EQ(head.fixRate, 1.0);
   EXPECT_EQ(head.wrongFixRate, 0.0);
@@ -183,7 +171,7 @@ TEST(SolveGlonass, SlipOnAGlonassCarrierStartsANewFloatArc) {
   yaml.replace(yaml.find(dir + "/rover.obs"), dir.size() + 10, scratch + "/rover.obs");
   const auto config = solveYaml(yaml, "solve");
   const auto s = scoreAgainstPoint(solutionOf(config), kNagoyaRover);
-  print("nagoya G+R+E+C+J L1+L2, R11 L1C slipped", s);
+  printScore("nagoya G+R+E+C+J L1+L2, R11 L1C slipped", s);
   EXPECT_DOUBLE_EQ(s.fixRate, 1.0);
   EXPECT_EQ(s.wrongFixRate, 0.0);
   io::CsvReader csv(config.outputDir + "/slips.csv");
@@ -220,7 +208,7 @@ TEST(SolveGlonass, ConflictingChannelLeavesTheSatelliteOutWithACountedWarning) {
   yaml.replace(yaml.find(dir + "/rover.obs"), dir.size() + 10, scratch + "/rover.obs");
   const auto config = solveYaml(yaml, "solve");
   const auto s = scoreAgainstPoint(solutionOf(config), kNagoyaRover);
-  print("nagoya G+R+E+C+J L1+L2 without R01", s);
+  printScore("nagoya G+R+E+C+J L1+L2 without R01", s);
   EXPECT_EQ(summaryNumber(summaryOf(config), "glonass_channel_unknown"), 301.0);
   EXPECT_EQ(glonassArcs(config).arcs, 12u);  // six satellites, two bands
   io::CsvReader csv(config.outputDir + "/residuals.csv");

@@ -16,22 +16,6 @@
 namespace slipguard::test {
 namespace {
 
-Eigen::Vector3d llh(double latDeg, double lonDeg, double h) {
-  return geodeticToEcef({latDeg * constants::kDegToRad, lonDeg * constants::kDegToRad, h});
-}
-
-std::string nagoyaYaml(const std::string& dir, const std::string& systems, int frequencies) {
-  return "rover: " + dir + "/rover.obs\nbase: " + dir + "/base.obs\nnav: [" + dir +
-         "/base.nav]\nbase_position_llh: [35.134707705, 136.977577939, 104.853]\nsystems: " + systems +
-         "\nfrequencies: " + std::to_string(frequencies) + "\n";
-}
-
-void printScore(const std::string& name, const io::AccuracyScore& s) {
-  std::cout << name << ": " << s.epochs << " epochs, fix " << 100.0 * s.fixRate << " %, h rms " << s.horizontalRms * 1e3
-            << " mm, v rms " << s.verticalRms * 1e3 << " mm, h p95 " << s.horizontalP95 * 1e3 << " mm, wrong fixes "
-            << 100.0 * s.wrongFixRate << " %\n";
-}
-
 // nagoya_static processed as kinematic (a state per epoch, white-noise acceleration between):
 // RTKLIB fixes 100 % at about 1 mm. Measured here: 1.3 mm / 1.8 mm (G+E+C+J L1+L2) and
 // 2.3 mm / 3.8 mm (GPS L1 only); the issue asks for <= 3 mm / <= 6 mm.
@@ -39,7 +23,7 @@ TEST(SolveSharedData, NagoyaStaticAllSystemsDualFrequency) {
   SLIPGUARD_REQUIRE_SHARED(dir, "nagoya_static");
   graph::SolveRunReport report;
   const auto config = solveYaml(nagoyaYaml(dir, "[G, E, C, J]", 2), "gecj", &report);
-  const auto s = scoreAgainstPoint(solutionOf(config), llh(35.13469901, 136.97757549, 104.8626));
+  const auto s = scoreAgainstPoint(solutionOf(config), nagoyaRoverTruth());
   printScore("nagoya G+E+C+J L1+L2", s);
   EXPECT_EQ(s.epochs, 301u);
   EXPECT_DOUBLE_EQ(s.fixRate, 1.0);
@@ -53,7 +37,7 @@ TEST(SolveSharedData, NagoyaStaticAllSystemsDualFrequency) {
 TEST(SolveSharedData, NagoyaStaticGpsL1Only) {
   SLIPGUARD_REQUIRE_SHARED(dir, "nagoya_static");
   const auto config = solveYaml(nagoyaYaml(dir, "[G]", 1), "gpsl1");
-  const auto s = scoreAgainstPoint(solutionOf(config), llh(35.13469901, 136.97757549, 104.8626));
+  const auto s = scoreAgainstPoint(solutionOf(config), nagoyaRoverTruth());
   printScore("nagoya GPS L1", s);
   EXPECT_EQ(s.epochs, 301u);
   EXPECT_DOUBLE_EQ(s.fixRate, 1.0);

@@ -1,6 +1,8 @@
 #pragma once
 // Runs the batch smoother on a shared data set from a config written into a scratch folder and
 // scores its solution.pos.
+#include "slipguard/core/constants.h"
+#include "slipguard/core/frames.h"
 #include "slipguard/core/warnings.h"
 #include "slipguard/gnss/carrier_outages.h"
 #include "slipguard/graph/solve_run.h"
@@ -10,6 +12,7 @@
 #include "slipguard/io/truth_file.h"
 #include "test_support.h"
 
+#include <iostream>
 #include <map>
 #include <optional>
 #include <string>
@@ -49,6 +52,26 @@ inline std::string summaryOf(const io::SolveConfig& config) { return readFile(co
 inline double summaryNumber(const std::string& summary, const std::string& key) {
   const auto at = summary.find("\"" + key + "\"");
   return at == std::string::npos ? -1.0 : std::stod(summary.substr(summary.find(':', at) + 1));
+}
+
+/// nagoya_static (../shared/data): rover and base with the surveyed base, the given systems
+/// ("[G, E, C, J]") and number of bands.
+inline std::string nagoyaYaml(const std::string& dir, const std::string& systems, int frequencies) {
+  return "rover: " + dir + "/rover.obs\nbase: " + dir + "/base.obs\nnav: [" + dir +
+         "/base.nav]\nbase_position_llh: [35.134707705, 136.977577939, 104.853]\nsystems: " + systems +
+         "\nfrequencies: " + std::to_string(frequencies) + "\n";
+}
+
+/// nagoya_static's surveyed rover antenna (its rover_position.txt).
+inline Eigen::Vector3d nagoyaRoverTruth() {
+  return geodeticToEcef({35.13469901 * constants::kDegToRad, 136.97757549 * constants::kDegToRad, 104.8626});
+}
+
+/// One line: epochs, fix rate, horizontal and vertical RMS, p95 and wrong fixes of `s`.
+inline void printScore(const std::string& name, const io::AccuracyScore& s) {
+  std::cout << name << ": " << s.epochs << " epochs, fix " << 100.0 * s.fixRate << " %, h rms " << s.horizontalRms * 1e3
+            << " mm, v rms " << s.verticalRms * 1e3 << " mm, h p95 " << s.horizontalP95 * 1e3 << " mm, wrong fixes "
+            << 100.0 * s.wrongFixRate << " %\n";
 }
 
 /// Fix rate and ENU errors against a fixed point.
