@@ -11,6 +11,7 @@ const char* toString(ArcStart start) {
     case ArcStart::PreScreen: return "pre_screen";
     case ArcStart::Gap: return "gap";
     case ArcStart::Split: return "split";
+    case ArcStart::HalfCycle: return "half_cycle";
   }
   return "?";
 }
@@ -21,6 +22,7 @@ int AmbiguityArcs::observe(const CarrierSingleDifference& carrier, int epoch, co
   std::optional<ArcStart> start;
   if (it == open_.end()) start = ArcStart::First;
   else if (carrier.link == ArcLink::Break) start = ArcStart::Split;
+  else if (carrier.halfCycle != arcs_[static_cast<std::size_t>(it->second.arc)].halfCycleFlagged) start = ArcStart::HalfCycle;
   else if (carrier.link == ArcLink::Continue) start = std::nullopt;
   else if (carrier.lossOfLock) start = ArcStart::LossOfLock;
   else if (carrier.preScreen) start = ArcStart::PreScreen;
@@ -36,7 +38,8 @@ int AmbiguityArcs::observe(const CarrierSingleDifference& carrier, int epoch, co
     arc.start = *start;
     if (*start == ArcStart::PreScreen) arc.preScreen = carrier.preScreen;
     if (it != open_.end()) arc.previous = it->second.arc;
-    arc.floatOnly = carrier.floatOnly;
+    arc.floatOnly = carrier.floatOnly || carrier.halfCycle;
+    arc.halfCycleFlagged = carrier.halfCycle;
     arc.firstEpoch = epoch;
     arcs_.push_back(arc);
     it = open_.insert_or_assign(key, Open{arc.id, epoch, t}).first;

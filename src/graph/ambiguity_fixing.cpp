@@ -141,16 +141,31 @@ AmbiguityFixing resolveBatchAmbiguities(SessionProblem& problem, const gnss::Amb
       out.ratio = out.fixed ? std::min(out.ratio, r.final.ratio) : r.final.ratio;
       out.successRate = out.fixed ? out.successRate * r.final.successRate : r.final.successRate;
       out.fixed = true;
+      // The fixed subset's fit to its integers, shared among its DDs (the hold check's allowance).
+      const Eigen::Index nf = static_cast<Eigen::Index>(r.final.fixedIndices.size());
+      Eigen::VectorXd e(nf);
+      Eigen::MatrixXd Qf(nf, nf);
+      for (Eigen::Index x = 0; x < nf; ++x) {
+        e(x) = a(r.final.fixedIndices[static_cast<std::size_t>(x)]) - r.final.integers(x);
+        for (Eigen::Index y = 0; y < nf; ++y)
+          Qf(x, y) = Q(r.final.fixedIndices[static_cast<std::size_t>(x)], r.final.fixedIndices[static_cast<std::size_t>(y)]);
+      }
+      const double fitShare = e.dot(Qf.ldlt().solve(e)) / static_cast<double>(nf);
       for (std::size_t j = 0; j < r.final.fixedIndices.size(); ++j) {
         DdAmbiguity& dd = dds[static_cast<std::size_t>(r.final.fixedIndices[j])];
         dd.fixed = r.final.integers(static_cast<Eigen::Index>(j));
+        dd.fit = fitShare;
+        dd.ratio = r.final.ratio;
         out.fixedArcs.insert(dd.arc);
         out.fixedArcs.insert(dd.refArc);
       }
     }
-    for (std::size_t i = 0; i < block.size(); ++i) out.dds[block[i]] = dds[i];
+    for (std::size_t i = 0; i < block.size(); ++i) {
+      dds[i].block = out.decisionBlocks;
+      out.dds[block[i]] = dds[i];
+    }
+    ++out.decisionBlocks;
   }
-  out.decisionBlocks = static_cast<int>(blocks.size());
   for (const auto& reason : reasons) out.reason += (out.reason.empty() ? "" : "; ") + reason;
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return out;

@@ -160,6 +160,8 @@ ArcJumpValidation resolveArcJumps(std::vector<ArcJump>& jumps, const Eigen::Matr
     const double F = e.dot(Qe.ldlt().solve(e));
     if (F <= chiSquareUpperQuantile(static_cast<int>(n), modelFalseAlarm)) {
       out.fitOfValidated += fit;
+      for (const std::size_t i : members)
+        jumps[rows[static_cast<std::size_t>(r.final.fixedIndices[i])].jump].fit = fit / static_cast<double>(n);
       continue;
     }
     for (const std::size_t i : members) fits[i] = false;

@@ -1,11 +1,13 @@
 #include "slipguard/graph/batch_smoother.h"
 
+#include "slipguard/graph/cost_attribution.h"
 #include "slipguard/graph/sparse_covariance.h"
 
 #include "factors/antenna_lever_arm.h"
 
 #include <chrono>
 #include <cmath>
+#include <map>
 #include <set>
 
 namespace slipguard::graph {
@@ -105,9 +107,15 @@ SmootherResult runBatchSmoother(Session& session, std::unique_ptr<SessionProblem
 
   SessionProblem& problem = *problemPtr;
   result.fixing = resolveBatchAmbiguities(problem, options.resolution);
+  if (options.afterFixing) options.afterFixing(result.fixing);
   if (result.fixing.fixed) {
+    const CarrierCosts floatCosts(problem);
+    const double floatCost = totalCost(problem);
     holdFixedAmbiguities(problem, result.fixing);
     result.stages.push_back(runStage(problem, "fixed", options.maxIterations, progress));
+    result.holds = checkHolds(problem, result.fixing, floatCosts, floatCost, options.holds, [&](const std::string& name) {
+      result.stages.push_back(runStage(problem, name, options.maxIterations, progress));
+    });
   }
   for (const auto& stage : result.stages) result.converged = result.converged && stage.converged;
 
@@ -123,9 +131,17 @@ SmootherResult runBatchSmoother(Session& session, std::unique_ptr<SessionProblem
     e.attitude = Eigen::Quaterniond(Eigen::Map<const Eigen::Vector4d>(states[k].attitude)).normalized();
     e.bias = Eigen::Map<const ins::ImuBias>(states[k].bias);
     e.quality = 4;
-    e.ratio = result.fixing.ratio;
   }
   const auto& fixedArcs = result.fixing.fixedArcs;
+  std::map<int, double> ratioOfArc;  // fixed DD's arc -> the ratio of the decision that fixed it
+  std::set<int> releasedArcs;        // arcs of DDs whose hold the check released
+  for (const auto& dd : result.fixing.dds) {
+    if (dd.fixed) ratioOfArc[dd.arc] = dd.ratio;
+    if (dd.released) releasedArcs.insert(dd.arc);
+  }
+  std::vector<std::set<gnss::SatId>> integerSatellites(states.size());  // in DDs that may be fixed
+  std::vector<bool> touchedByRelease(states.size(), false);
+  std::vector<double> epochRatio(states.size(), 0.0);
   for (const auto& f : problem.factors()) {
     if (f.kind != FactorKind::Code && f.kind != FactorKind::Carrier && f.kind != FactorKind::Doppler) continue;
     const FactorResidual r = problem.evaluate(f);
@@ -133,12 +149,19 @@ SmootherResult runBatchSmoother(Session& session, std::unique_ptr<SessionProblem
     EpochSolution& e = result.epochs[static_cast<std::size_t>(f.epoch)];
     satellites[static_cast<std::size_t>(f.epoch)].insert({f.sat, f.ref});
     if (f.kind != FactorKind::Carrier) continue;
+    const auto k = static_cast<std::size_t>(f.epoch);
     ++e.carrierDds;
+    if (!problem.arcs()[f.arc].floatOnly && !problem.arcs()[f.refArc].floatOnly) integerSatellites[k].insert({f.sat, f.ref});
+    if (releasedArcs.count(f.arc) || releasedArcs.count(f.refArc)) touchedByRelease[k] = true;
     if (fixedArcs.count(f.arc) && fixedArcs.count(f.refArc) &&
         result.fixing.refOf[static_cast<std::size_t>(f.arc)] == result.fixing.refOf[static_cast<std::size_t>(f.refArc)] &&
         std::abs(r.normalized) <= options.fixedResidualLimit) {
       ++e.fixedDds;
-      fixedSatellites[static_cast<std::size_t>(f.epoch)].insert({f.sat, f.ref});
+      fixedSatellites[k].insert({f.sat, f.ref});
+      for (const int arc : {f.arc, f.refArc}) {
+        const auto it = ratioOfArc.find(arc);
+        if (it != ratioOfArc.end()) epochRatio[k] = epochRatio[k] > 0 ? std::min(epochRatio[k], it->second) : it->second;
+      }
     }
   }
   const auto start = std::chrono::steady_clock::now();
@@ -154,9 +177,11 @@ SmootherResult runBatchSmoother(Session& session, std::unique_ptr<SessionProblem
     // 5 satellites low in one part of the sky can still be decimetres off).
     const double sigma3d = std::sqrt(e.positionCovariance.trace());
     const int fixedSats = static_cast<int>(fixedSatellites[k].size());
-    if (result.converged && result.covarianceComputed && fixedSats > options.minFixedPerEpoch &&
-        sigma3d <= options.maxFixedSigma)
+    const bool allHeld = fixedSats >= 2 && fixedSatellites[k] == integerSatellites[k];
+    if (result.converged && result.covarianceComputed && (fixedSats > options.minFixedPerEpoch || allHeld) &&
+        !touchedByRelease[k] && sigma3d <= options.maxFixedSigma)
       e.quality = 1;
+    e.ratio = e.quality == 1 ? epochRatio[k] : 0.0;
   }
   return result;
 }

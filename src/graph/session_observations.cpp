@@ -108,6 +108,7 @@ CarrierSingleDifference carrierOf(const gnss::DoubleDifferenceSet& set, const Sa
   const auto* b = base.find(sat)->find(set.baseCode);
   c.phaseCycles = r->value - b->value;
   c.lossOfLock = (r->lli & 1) || (b->lli & 1);
+  c.halfCycle = (r->lli & 2) || (b->lli & 2);
   const auto* rc = rover.find(sat)->find("C" + set.code.substr(1));
   const auto* bc = base.find(sat)->find("C" + set.baseCode.substr(1));
   c.codeMetres = rc && bc ? rc->value - bc->value : std::numeric_limits<double>::quiet_NaN();

@@ -1,5 +1,7 @@
 #include "slipguard/graph/session_problem.h"
 
+#include <algorithm>
+
 #include "slipguard/graph/sparse_covariance.h"
 #include "slipguard/graph/sparse_gauss_newton.h"
 
@@ -234,6 +236,16 @@ void SessionProblem::holdDoubleDifference(int arc, int refArc, double integer) {
   record.block = problem_->AddResidualBlock(factors::DdAmbiguityHoldFactor::Create(integer, options_.holdSigma), nullptr,
                                             ambiguity(arc), ambiguity(refArc));
   factors_.push_back(record);
+}
+
+bool SessionProblem::releaseDoubleDifference(int arc, int refArc) {
+  const auto it = std::find_if(factors_.begin(), factors_.end(), [&](const FactorRecord& f) {
+    return f.kind == FactorKind::AmbiguityHold && f.arc == arc && f.refArc == refArc;
+  });
+  if (it == factors_.end()) return false;
+  problem_->RemoveResidualBlock(it->block);
+  factors_.erase(it);
+  return true;
 }
 
 namespace {

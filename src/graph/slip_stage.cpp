@@ -2,6 +2,7 @@
 
 #include "slipguard/core/statistics.h"
 #include "slipguard/graph/carrier_edits.h"
+#include "slipguard/graph/cost_attribution.h"
 
 #include <algorithm>
 #include <chrono>
@@ -18,12 +19,6 @@ struct CandidateInfo {
   double statistic = 0, threshold = 0;
 };
 using CarrierKey = std::tuple<gnss::SatId, std::string, int>;  // satellite, rover code, epoch
-
-double totalCost(SessionProblem& problem) {
-  double cost = 0;
-  problem.problem().Evaluate(ceres::Problem::EvaluateOptions(), &cost, nullptr, nullptr, nullptr);
-  return cost;
-}
 
 // This round's candidates: strongest first; one on the same arc as a stronger one nearby, or
 // sharing a carrier factor with it at its epoch, waits (a reference's slip shows on every DD).
@@ -83,6 +78,8 @@ struct ArcBreak {
   int before = -1, after = -1;
   CandidateInfo why;
   bool tried = false;  // its jump went to validation
+  CostFootprint footprint;  // the merged arc's carrier factors: both arcs' epochs
+  int afterFirst = 0, afterLast = 0;  // the later arc's epochs (its carriers shift when merged)
 };
 
 // Every break between consecutive arcs of one satellite and signal, with what caused it.
@@ -94,7 +91,12 @@ std::vector<ArcBreak> arcBreaks(const SessionProblem& problem,
   for (const auto& arc : problem.arcs()) {
     if (arc.previous < 0) continue;
     const AmbiguityArc& before = problem.arcs()[arc.previous];
-    ArcBreak b{before.id, arc.id, {}, false};
+    ArcBreak b;
+    b.before = before.id;
+    b.after = arc.id;
+    b.footprint = CostFootprint{arc.sat, arc.code, before.firstEpoch, arc.lastEpoch};
+    b.afterFirst = arc.firstEpoch;
+    b.afterLast = arc.lastEpoch;
     const double gap = states[static_cast<std::size_t>(arc.firstEpoch)].time - states[static_cast<std::size_t>(before.lastEpoch)].time;
     switch (arc.start) {
       case ArcStart::Split: {
@@ -103,14 +105,35 @@ std::vector<ArcBreak> arcBreaks(const SessionProblem& problem,
         break;
       }
       case ArcStart::LossOfLock: b.why = {"lli", 1, 1}; break;
+      case ArcStart::HalfCycle: b.why = {"half_cycle_flag", 1, 1}; break;
       case ArcStart::PreScreen: b.why = {arc.preScreen->detector, arc.preScreen->statistic, arc.preScreen->threshold}; break;
       default: b.why = {"gap", gap, maxGap}; break;
     }
-    // GLONASS FDMA: the jump between two arcs is no integer to repair; the new arc stays float.
-    b.tried = gap <= maxRepairGap && !arc.fdma();
+    // GLONASS FDMA, and a half-cycle flag's change (either side float-only or the receiver
+    // shifting the phase by half a cycle): the jump between two arcs is no integer to repair.
+    b.tried = gap <= maxRepairGap && !arc.fdma() && arc.start != ArcStart::HalfCycle && !before.floatOnly && !arc.floatOnly;
     out.push_back(b);
   }
   return out;
+}
+
+
+// Applies `merge` (per break: its integer, or nullopt where the break stays) to `session`, a copy
+// of the session with every break: the later arc continues the earlier one, its carriers shifted
+// by the integers chained along the satellite's arcs. Returns the number of merges.
+int applyMerges(Session& session, const std::vector<ArcBreak>& breaks, const std::vector<std::optional<long long>>& merge) {
+  std::map<int, long long> offset;  // per arc: cycles its carriers are shifted by
+  int merges = 0;
+  for (std::size_t i = 0; i < breaks.size(); ++i) {
+    if (!merge[i]) continue;
+    const ArcBreak& b = breaks[i];
+    const long long total = offset[b.before] + *merge[i];
+    offset[b.after] = total;
+    setArcLink(session, b.footprint.sat, b.footprint.signal, b.afterFirst, ArcLink::Continue);
+    if (total != 0) shiftCarrier(session, b.footprint.sat, b.footprint.signal, b.afterFirst, b.afterLast, -static_cast<double>(total));
+    ++merges;
+  }
+  return merges;
 }
 
 }  // namespace
@@ -175,11 +198,15 @@ SlipStageResult runSlipStage(Session& session, std::unique_ptr<SessionProblem>& 
   else
     result.validation.reason = "the arcs' covariance could not be computed";
 
-  const Session beforeMerge = session;  // to undo the merges if the cost check fails
-  const double splitCost = totalCost(*problem);
-  std::map<int, long long> offset;  // per arc: cycles its carriers were shifted by (chained merges)
+  // 3. Record each break's decision; a validated jump merges its two arcs at its integer.
+  if (options.afterValidation) options.afterValidation(jumps);
+  std::vector<std::optional<long long>> merge(breaks.size());
+  std::vector<std::size_t> blockOfJump(jumps.size(), SIZE_MAX), blockOf(breaks.size(), SIZE_MAX);
+  for (std::size_t b = 0; b < blocks.size(); ++b)
+    for (const std::size_t j : blocks[b]) blockOfJump[j] = b;
+  for (std::size_t i = 0; i < breaks.size(); ++i)
+    if (jumpOf[i] != SIZE_MAX) blockOf[i] = blockOfJump[jumpOf[i]];
   const double halfCycleZ = twoSidedNormalQuantile(options.halfCycleFalseAlarm);
-  int merges = 0;
   const auto& states = problem->states();
   for (std::size_t i = 0; i < breaks.size(); ++i) {
     const ArcBreak& b = breaks[i];
@@ -198,13 +225,9 @@ SlipStageResult runSlipStage(Session& session, std::unique_ptr<SessionProblem>& 
       d.jumpSigmaCycles = j.sigma;
       if (j.commonShift) d.note = "common_shift";
       if (j.integer) {
-        const long long total = offset[b.before] + *j.integer;
-        offset[b.after] = total;
-        setArcLink(session, after.sat, after.code, after.firstEpoch, ArcLink::Continue);
-        if (total != 0) shiftCarrier(session, after.sat, after.code, after.firstEpoch, after.lastEpoch, -static_cast<double>(total));
+        merge[i] = *j.integer;
         d.status = *j.integer == 0 ? "rejected" : "repaired";
         if (*j.integer != 0) d.repairedCycles = *j.integer;
-        ++merges;
       } else if (isHalfCycle(j, halfCycleZ)) {
         d.note = "half_cycle";
         for (auto& c : session.epochs[static_cast<std::size_t>(after.firstEpoch)].carriers)
@@ -215,20 +238,52 @@ SlipStageResult runSlipStage(Session& session, std::unique_ptr<SessionProblem>& 
     result.decisions.push_back(d);
   }
 
-  // 4. Merge, solve, check the cost.
-  if (merges > 0) {
-    rebuild("slip_merged");
-    const double rise = totalCost(*problem) - splitCost;
-    // Linearised, the merges raise the cost by F/2 (F the jumps' fit to their integers, itself
-    // about chi-square of `merges` dof); a wrong integer raises it by hundreds (a cycle is tens
-    // of sigmas on every epoch of the arc).
-    const double allowed = 0.5 * (result.validation.fitOfValidated + chiSquareUpperQuantile(merges, options.costFalseAlarm));
-    if (rise > allowed) {
-      result.costCheckPassed = false;
-      session = beforeMerge;
-      for (auto& d : result.decisions)
-        if (d.status != "new_arc") d.status = "new_arc", d.repairedCycles.reset();
-      rebuild("slip_unmerged");
+  // 4. Merge, solve, check the cost rise per decision block (one tunnel's or one slip epoch's
+  // jumps, jumpBlocks): linearised, a block of correct integers raises it by half its fit plus
+  // chi-square spread; where a block rises more, the merges whose own carrier factors carry the
+  // excess are undone (cost_attribution.h) and the rest merged again and checked. The other
+  // blocks keep their repairs.
+  const Session split = session;
+  const CarrierCosts splitCosts(*problem);
+  const double splitCost = totalCost(*problem);
+  for (int round = 0;; ++round) {
+    session = split;
+    const int merges = applyMerges(session, breaks, merge);
+    if (merges == 0) {
+      if (round > 0) rebuild("slip_unmerged");
+      break;
+    }
+    rebuild(round == 0 ? "slip_merged" : "slip_merged_" + std::to_string(round + 1));
+    const CarrierCosts mergedCosts(*problem);
+    double fitAll = 0;
+    for (std::size_t i = 0; i < breaks.size(); ++i)
+      if (merge[i]) fitAll += jumps[jumpOf[i]].fit;
+    result.costRise = totalCost(*problem) - splitCost;
+    result.allowedCostRise = allowedCostRise(fitAll, merges, options.costFalseAlarm);
+    std::vector<CheckedDecision> checked;
+    std::vector<std::size_t> breakOf;
+    for (std::size_t i = 0; i < breaks.size(); ++i)
+      if (merge[i]) {
+        checked.push_back({breaks[i].footprint, jumps[jumpOf[i]].fit, static_cast<int>(blockOf[i])});
+        breakOf.push_back(i);
+      }
+    const int failedBefore = result.blocksFailingCostCheck;
+    const std::vector<std::size_t> undo = decisionsFailingCostCheck(
+        splitCosts, mergedCosts, checked, options.costFalseAlarm, &result.blocksFailingCostCheck);
+    for (const std::size_t c : undo) {
+      const std::size_t i = breakOf[c];
+      merge[i].reset();
+      result.decisions[i].status = "new_arc";
+      result.decisions[i].repairedCycles.reset();
+      result.decisions[i].note = "cost_check";
+      ++result.mergesUndone;
+    }
+    if (result.blocksFailingCostCheck > failedBefore && round == 0) result.costCheckPassed = false;
+    if (undo.empty()) break;
+    if (round + 1 >= options.maxCostCheckRounds) {  // the last undo is solved, not checked again
+      session = split;
+      rebuild(applyMerges(session, breaks, merge) > 0 ? "slip_merged_final" : "slip_unmerged");
+      break;
     }
   }
   for (const auto& d : result.decisions)

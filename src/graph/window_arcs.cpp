@@ -58,7 +58,8 @@ void WindowSmoother::addArcBlock(int id, std::optional<SlipDecisionRecord> slip)
   activeArcs_.insert(id);
   ++stats_.arcs;
   addAmbiguityPrior(*problem_, arc, options_.smoother.problem.ambiguityPriorSigma);
-  if (!slip || !options_.slipRepair || arc.floatOnly) return;
+  // No integer jump to or from a float-only arc, nor across a half-cycle flag's change.
+  if (!slip || !options_.slipRepair || arc.floatOnly || arc.start == ArcStart::HalfCycle || arcs_[arc.previous].floatOnly) return;
   slip->sat = arc.sat;
   slip->signal = arc.code;
   slip->status = "new_arc";

@@ -20,6 +20,37 @@ CarrierSingleDifference carrier(const std::string& sat, const std::string& code,
   return c;
 }
 
+TEST(AmbiguityArcs, HalfCycleFlagStartsAFloatArcAndItsClearingAnIntegerOne) {
+  AmbiguityArcs arcs(1.5);
+  const GpsTime t0(1400000000, 0.0);
+  auto flagged = [](CarrierSingleDifference c, bool half) {
+    c.halfCycle = half;
+    return c;
+  };
+  const int a = arcs.observe(carrier("G05", "L1C", 100.0, 19.0), 0, t0);
+  const int b = arcs.observe(flagged(carrier("G05", "L1C", 101.0, 19.2), true), 1, t0 + 1.0);
+  EXPECT_EQ(arcs.observe(flagged(carrier("G05", "L1C", 102.0, 19.4), true), 2, t0 + 2.0), b);
+  const int c = arcs.observe(carrier("G05", "L1C", 103.5, 19.6), 3, t0 + 3.0);
+  EXPECT_EQ(arcs.observe(carrier("G05", "L1C", 104.5, 19.8), 4, t0 + 4.0), c);
+  ASSERT_EQ(arcs.size(), 3u);
+  EXPECT_NE(a, b);
+  EXPECT_EQ(arcs[b].start, ArcStart::HalfCycle);
+  EXPECT_TRUE(arcs[b].floatOnly);
+  EXPECT_EQ(arcs[c].start, ArcStart::HalfCycle);
+  EXPECT_FALSE(arcs[c].floatOnly);
+  EXPECT_EQ(arcs[c].previous, b);
+  // A slip stage's Continue does not carry an arc across the flag's change.
+  CarrierSingleDifference cont = flagged(carrier("G05", "L1C", 105.5, 20.0), true);
+  cont.link = ArcLink::Continue;
+  const int d = arcs.observe(cont, 5, t0 + 5.0);
+  EXPECT_NE(d, c);
+  EXPECT_TRUE(arcs[d].floatOnly);
+  // An arc flagged from its first observation is float-only too.
+  const int e = arcs.observe(flagged(carrier("G07", "L1C", 5.0, 1.0), true), 5, t0 + 5.0);
+  EXPECT_EQ(arcs[e].start, ArcStart::First);
+  EXPECT_TRUE(arcs[e].floatOnly);
+}
+
 TEST(AmbiguityArcs, OpensAtFirstLliAndGap) {
   AmbiguityArcs arcs(1.5);
   const GpsTime t0(1400000000, 0.0);

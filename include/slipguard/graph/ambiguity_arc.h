@@ -2,8 +2,11 @@
 // Ambiguity arcs: one float single-differenced (rover - base) ambiguity per satellite, signal
 // and stretch of continuous tracking. An arc is a first-class object because several parts of
 // the smoother change them: the session opens one at the first observation, at a loss-of-lock
-// indicator, at a pre-screen's slip flag, and after a gap (a signal not tracked at the previous
-// epoch, or missing longer than the gap limit); the slip stage splits one at a slip epoch and
+// indicator, at a pre-screen's slip flag, after a gap (a signal not tracked at the previous
+// epoch, or missing longer than the gap limit), and where the receiver's half-cycle flag (LLI
+// bit 1: the carrier may be off by half a cycle until the receiver resolves it, and it shifts
+// the phase by that half when it does) is set or cleared -- the flagged stretch is an arc of its
+// own that stays float, the arc after the flag clears is an integer one with no repair tried; the slip stage splits one at a slip epoch and
 // merges two again with an integer offset (through the carriers' ArcLink: the problem is then
 // rebuilt, graph/slip_stage.h); the fixing step holds double differences of arcs at integers.
 #include "slipguard/core/time.h"
@@ -19,7 +22,7 @@
 
 namespace slipguard::graph {
 
-enum class ArcStart { First, LossOfLock, PreScreen, Gap, Split };
+enum class ArcStart { First, LossOfLock, PreScreen, Gap, Split, HalfCycle };
 const char* toString(ArcStart start);
 
 struct AmbiguityArc {
@@ -31,7 +34,9 @@ struct AmbiguityArc {
   ArcStart start = ArcStart::First;
   std::optional<PreScreenFlag> preScreen;  // PreScreen: the screen that flagged it, its statistic and threshold
   int previous = -1;     // the arc of the same satellite and signal before this one (-1: none)
-  bool floatOnly = false;  // never fixed (its first carrier's floatOnly: a half-cycle slip, or GLONASS)
+  bool floatOnly = false;  // never fixed (its first carrier's floatOnly: a half-cycle slip, or GLONASS;
+                           // or its carriers flagged with a half-cycle ambiguity, LLI bit 1)
+  bool halfCycleFlagged = false;  // its carriers carry LLI bit 1 (the arc ends where the flag changes)
   int firstEpoch = -1, lastEpoch = -1;  // session epoch indices, inclusive
   int epochs = 0;                       // epochs observed
   double value = 0;                     // cycles: the parameter block Ceres estimates
@@ -56,8 +61,9 @@ class AmbiguityArcs {
 
   /// The arc of `carrier` at session epoch `epoch` (time `t`): the open arc of its satellite
   /// and signal, or a new one at a loss of lock, a pre-screen flag, after a gap, or at the first
-  /// observation. The carrier's ArcLink overrides: Break always starts an arc (ArcStart::Split),
-  /// Continue keeps the open one through flags and gaps.
+  /// observation, or where its half-cycle flag (LLI bit 1) changes. The carrier's ArcLink
+  /// overrides: Break always starts an arc (ArcStart::Split), Continue keeps the open one
+  /// through flags and gaps (never across a half-cycle flag's change).
   int observe(const CarrierSingleDifference& carrier, int epoch, const GpsTime& t);
 
   AmbiguityArc& operator[](int id) { return arcs_.at(static_cast<std::size_t>(id)); }

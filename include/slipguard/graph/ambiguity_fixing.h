@@ -31,6 +31,10 @@ struct DdAmbiguity {
   double floatValue = 0;   // cycles, N_arc - N_ref
   double sigma = 0;        // cycles, from the batch's marginal covariance
   std::optional<double> fixed;  // the integer, when fixed
+  double fit = 0;    // fixed: its share of its block's fit (a - z)^T Q^-1 (a - z) over the fixed DDs
+  double ratio = 0;  // fixed: the ratio test of the block decision that fixed it
+  int block = -1;    // its decision block
+  bool released = false;  // fixed, then released by the hold check (batch_smoother.h)
 };
 
 struct AmbiguityFixing {

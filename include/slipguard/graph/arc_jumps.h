@@ -35,6 +35,7 @@ struct ArcJump {
   double floatCycles = 0, sigma = 0;
   std::optional<long long> integer;  // validated
   bool commonShift = false;  // a cluster's pivot: its integer is the rounded float (see below)
+  double fit = 0;  // its share of its epoch's fit (J - k)^T Q^-1 (J - k) (the fit over the members)
 };
 
 /// The jumps grouped for their joint decisions (indices into `jumps`) by their break epochs

@@ -5,22 +5,28 @@
 //   2b. the slip stage (slip_stage.h): slips found in the residuals and the flagged breaks
 //      repaired or kept as new arcs; the problem is rebuilt on the repaired carriers;
 //   3. integer resolution of the DD ambiguities with the batch's marginal covariance;
-//   4. the fixed DDs held, the problem re-solved;
-//   5. per epoch: fixed (Q=1) where held carrier DDs of more than `minFixedPerEpoch` satellites
-//      (references included: at least minFixedPerEpoch + 1) observe it and
-//      agree with the fixed solution (|normalised residual| <= 4) and the fixed position's 3D
-//      sigma is at most `maxFixedSigma`, float (Q=2) where carriers
-//      observe it, else code-only (Q=4, DGNSS); sigmas from the marginal covariance.
+//   4. the fixed DDs held, the problem re-solved, and the held set checked (hold_check.h): the
+//      holds of a decision block whose cost rise the fit to its integers does not explain are
+//      released and the problem solved again, until the set passes;
+//   5. per epoch: fixed (Q=1) where held carrier DDs that agree with the fixed solution
+//      (|normalised residual| <= 4) observe it, of more than `minFixedPerEpoch` satellites
+//      (references included) or of every satellite whose DDs may be fixed (a blockage that leaves
+//      few satellites, all held), no hold released by the check observes it, and the fixed
+//      position's 3D sigma is at most `maxFixedSigma`; float (Q=2) where carriers observe it,
+//      else code-only (Q=4, DGNSS); sigmas from the marginal covariance. The epoch's ratio is the
+//      smallest of the decisions that fixed its held DDs.
 // A stage that does not converge is reported (SmootherResult::converged) and no epoch is then
 // called fixed: a fix claimed from an unfinished solve would be worse than a float.
 #include "slipguard/core/warnings.h"
 #include "slipguard/graph/ambiguity_fixing.h"
+#include "slipguard/graph/hold_check.h"
 #include "slipguard/graph/session_problem.h"
 #include "slipguard/graph/slip_stage.h"
 #include "slipguard/io/solve_config.h"
 
 #include <Eigen/Core>
 
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -63,6 +69,7 @@ struct SmootherResult {
   int repreintegrated = 0;  // IMU intervals integrated again at a new bias
   bool imu = false;         // the states carry attitude and biases
   SlipStageResult slips;
+  HoldCheckResult holds;
 };
 
 struct SmootherOptions {
@@ -73,6 +80,10 @@ struct SmootherOptions {
   double fixedResidualLimit = 4.0;  // sigmas
   double maxFixedSigma = 0.05;      // m, 3D position sigma of a fixed epoch
   int maxIterations = 200;          // per stage
+  HoldCheckOptions holds;
+  // Test hook: sees (and may change) the fixed set before it is held (a test forces a wrong
+  // integer to show that the hold check releases it).
+  std::function<void(AmbiguityFixing&)> afterFixing;
 };
 
 /// Epochs by quality: fixed (Q=1), float (Q=2), code only (Q=4).

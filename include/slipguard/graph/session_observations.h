@@ -67,6 +67,7 @@ struct CarrierSingleDifference {
   double dopplerHz = std::numeric_limits<double>::quiet_NaN();  // rover - base Doppler of the same
                                                                 // attribute, Hz (NaN when absent)
   bool lossOfLock = false;     // LLI bit 0 at either receiver
+  bool halfCycle = false;      // LLI bit 1 at either receiver: a half-cycle ambiguity not yet resolved
   std::optional<PreScreenFlag> preScreen;  // the first pre-screen that flagged a slip here
   ArcLink link = ArcLink::Auto;
   bool floatOnly = false;  // the arc starting here stays float (a half-cycle jump, or GLONASS FDMA: not an integer)

@@ -69,6 +69,8 @@ class SessionProblem {
   void setRobust(bool robust);
   /// Holds the double difference N_arc - N_refArc at `integer` cycles.
   void holdDoubleDifference(int arc, int refArc, double integer);
+  /// Removes the hold of N_arc - N_refArc; returns whether there was one.
+  bool releaseDoubleDifference(int arc, int refArc);
 
   /// `progress` (optional) hears (stage, iteration, maxIterations) after every iteration.
   ceres::Solver::Summary solve(int maxIterations = 200, const io::ProgressFn& progress = {},

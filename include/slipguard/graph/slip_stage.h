@@ -17,10 +17,15 @@
 //      a `new_arc`, float, and is fixed on its own later -- unless its float jump is a half cycle
 //      (k + 1/2 within z sigma and not an integer, z of halfCycleFalseAlarm): a receiver's
 //      half-cycle slip leaves the new arc's ambiguity off the integers, so it stays float.
-//   4. Check: the merged problem is solved again; if its cost rose by more than the linear
-//      prediction (half the jumps' fit to their integers, arc_jumps.h) plus half the chi-square
-//      quantile of one degree of freedom per merge at costFalseAlarm, every merge of the stage
-//      is undone (all its decisions become new_arc).
+//   4. Check, per decision block (the jumps decided jointly): the merged problem is solved
+//      again and the rise of the robust cost on the carrier factors of each block's merged arcs
+//      is compared with the linear prediction (half the jumps' fit to their integers, arc_jumps.h)
+//      plus half the chi-square quantile of one degree of freedom per merge at costFalseAlarm.
+//      In a block that rises more, the merges whose own factors carry the excess are undone
+//      (cost_attribution.h: greedy, most concentrated first), the rest merged, solved and
+//      checked again, up to maxCostCheckRounds checks (the last undo is solved, not checked).
+//      A failing block without such a merge keeps its repairs (its excess is spread thin, which
+//      a wrong integer's is not: it raises the cost on its own arc by tens of sigmas per epoch).
 // Each decision is one row of slips.csv (DESIGN.md).
 #include "slipguard/core/warnings.h"
 #include "slipguard/graph/arc_jumps.h"
@@ -45,7 +50,8 @@ struct SlipDecisionRecord {
   double floatJumpCycles = std::numeric_limits<double>::quiet_NaN(), jumpSigmaCycles = std::numeric_limits<double>::quiet_NaN();
   std::optional<long long> repairedCycles;
   std::string note;          // common_shift: its integer set a tunnel cluster's common shift
-                             // (arc_jumps.h); half_cycle: a float jump k + 1/2 (the new arc stays float)
+                             // (arc_jumps.h); half_cycle: a float jump k + 1/2 (the new arc stays float);
+                             // cost_check: validated, but its merge failed the cost check and was undone
   std::string status;       // repaired | new_arc | rejected
 };
 
@@ -62,12 +68,19 @@ struct SlipStageOptions {
   std::size_t maxJumpsPerDecision = 200;  // jumps decided jointly, at most (arc_jumps.h jumpBlocks)
   bool imuInnovation = true;  // IMU sessions: the innovation test's candidates join round 1
   ImuInnovationOptions innovation;
+  int maxCostCheckRounds = 4;   // merged solves in step 4, at most
+  // Test hook: sees (and may change) the validated jumps before they are merged (a test forces
+  // a wrong integer to show that the cost check finds it).
+  std::function<void(std::vector<ArcJump>&)> afterValidation;
 };
 
 struct SlipStageResult {
   std::vector<SlipDecisionRecord> decisions;
   int rounds = 0, rebuilds = 0;
-  bool costCheckPassed = true;
+  bool costCheckPassed = true;    // every block passed the first merged solve
+  int blocksFailingCostCheck = 0; // block checks that failed, over the rounds
+  int mergesUndone = 0;           // validated merges undone by the cost check
+  double costRise = 0, allowedCostRise = 0;  // of the last merged solve: its rise and the linear prediction's bound
   ArcJumpValidation validation;
   double seconds = 0;
   std::size_t repaired = 0, newArcs = 0, rejected = 0;

@@ -1,0 +1,48 @@
+// data/sim_drive_2hz.yaml (the demo drive at 2 Hz, stronger urban multipath, three tunnels, 36
+// injected slips on the carriers the solve observes, most without LLI): the batch, deciding its
+// slip repairs and checking their cost per decision block (slip_stage.h), repairs at least as
+// many of them exactly as the window, and at least 95 %, with the IMU cluster and GNSS-only.
+// Measured: batch 36 / 36 with the cluster and GNSS-only, window 36 / 36; every epoch fixed.
+#include "slipguard/sim/scenario.h"
+#include "slipguard/sim/simulator.h"
+#include "solve_test_support.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <iostream>
+
+namespace slipguard::test {
+namespace {
+
+TEST(SolveSlipBlocks, TwoHertzTunnelDriveBatchRepairsAtLeastAsManyAsTheWindow) {
+  const std::string sim = testSubfolder("sim");
+  sim::runSimulation(sim::loadScenario(std::string(SLIPGUARD_SOURCE_DIR) + "/data/sim_drive_2hz.yaml"), sim);
+  const std::string inputs = "rover: " + sim + "/rover.obs\nbase: " + sim + "/base.obs\nnav: [" + sim +
+                             "/brdc.nav]\nsystems: [G, E, C]\n";
+  const std::string imu = "imu: " + sim + "/imu.csv\ncluster: " + sim + "/cluster.yaml\n";
+  const auto truth = io::readTruthCsv(sim + "/truth.csv");
+  auto run = [&](const std::string& name, const std::string& yaml) {
+    const auto config = solveYaml(yaml, name);
+    const io::SlipScore s = slipScoreOf(config, sim + "/slips_truth.csv");
+    const io::AccuracyScore a = scoreAgainstTruth(solutionOf(config), truth);
+    std::cout << name << ": " << describe(s) << "; fix " << 100.0 * a.fixRate << " %, h rms " << 1e3 * a.horizontalRms
+              << " mm\n";
+    EXPECT_EQ(a.wrongFixRate, 0.0) << name;
+    EXPECT_EQ(a.fixRate, 1.0) << name;
+    return s;
+  };
+  const io::SlipScore batch = run("batch_cluster", inputs + imu);
+  const io::SlipScore batchGnss = run("batch_gnss", inputs);
+  const io::SlipScore window = run("window_cluster", inputs + imu + "mode: window\n");
+  ASSERT_GE(batch.injected, 30u) << "too few slips on observed carriers to measure";
+  EXPECT_EQ(batchGnss.injected, batch.injected);
+  for (const io::SlipScore* s : {&batch, &batchGnss}) {
+    EXPECT_GE(s->repairedExact, window.repairedExact);
+    EXPECT_GE(s->repairedExact, static_cast<std::size_t>(std::ceil(0.95 * s->injected)));
+  }
+  EXPECT_EQ(batch.repairedExact, batch.injected);  // measured: 36 of 36
+}
+
+}  // namespace
+}  // namespace slipguard::test
