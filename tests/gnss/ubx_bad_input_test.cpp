@@ -1,0 +1,202 @@
+// The UBX decoder on bad streams: random bytes, a truncated message, a checksum corrupted every
+// 100 messages, an inconsistent RXM-RAWX. Each gives a clear error naming the input or counted
+// warnings with the byte offset, the rest decoded; never a crash. And the stream can arrive in
+// any chunks (transport apart from format).
+#include "test_support.h"
+
+#include "slipguard/core/error.h"
+#include "slipguard/gnss/ubx_reader.h"
+
+#include <random>
+#include <sstream>
+
+namespace slipguard::gnss {
+namespace {
+
+std::vector<std::uint8_t> readBytes(const std::string& path) {
+  const std::string text = test::readFile(path);
+  return std::vector<std::uint8_t>(text.begin(), text.end());
+}
+
+// Byte offset and total length of every good frame of `bytes`, in order.
+struct FrameSpan {
+  std::uint64_t offset;
+  std::size_t size;
+  std::uint8_t messageClass, messageId;
+};
+std::vector<FrameSpan> frameSpans(const std::vector<std::uint8_t>& bytes) {
+  std::vector<FrameSpan> spans;
+  UbxFrameSplitter splitter([&](const UbxFrame& f) {
+    spans.push_back({f.offset, f.payload.size() + 8, f.messageClass, f.messageId});
+  });
+  splitter.feed(bytes.data(), bytes.size());
+  return spans;
+}
+
+WarningLog quiet() {
+  WarningLog w;
+  w.setSink(nullptr);
+  return w;
+}
+
+TEST(UbxBadInput, EmptyInputIsAClearError) {
+  try {
+    decodeUbxBytes({}, "empty.ubx");
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.file(), "empty.ubx");
+    EXPECT_NE(std::string(e.what()).find("empty"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(readUbxFile("/nonexistent/rover.ubx"), Error);
+}
+
+TEST(UbxBadInput, RandomBytesAreAClearError) {
+  std::mt19937 rng(26);
+  std::vector<std::uint8_t> bytes(200000);
+  for (auto& b : bytes) b = static_cast<std::uint8_t>(rng());
+  // Plenty of sync pairs so the splitter's header and checksum paths run, not only the scan.
+  for (std::size_t i = 0; i + 1 < bytes.size(); i += 97) bytes[i] = 0xB5, bytes[i + 1] = 0x62;
+  WarningLog warnings = quiet();
+  try {
+    decodeUbxBytes(bytes, "noise.ubx", &warnings);
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.file(), "noise.ubx");
+    EXPECT_NE(std::string(e.what()).find("no UBX frame"), std::string::npos) << e.what();
+  }
+  EXPECT_GT(warnings.count("ubx"), 0u);  // the sync pairs whose checksum failed
+}
+
+TEST(UbxBadInput, FramesAmongRandomBytesAreAllRecovered) {
+  SLIPGUARD_REQUIRE_SHARED(path, "longmont_walk/gnss_1730.ubx");
+  const auto clean = readBytes(path);
+  const auto spans = frameSpans(clean);
+  ASSERT_GT(spans.size(), 300u);
+  std::mt19937 rng(7);
+  std::vector<std::uint8_t> noisy;
+  std::size_t junk = 0;
+  for (std::size_t i = 0; i < 300; ++i) {
+    const int n = static_cast<int>(rng() % 40);
+    for (int k = 0; k < n; ++k) noisy.push_back(k % 5 == 0 ? 0xB5 : static_cast<std::uint8_t>(rng()));
+    junk += static_cast<std::size_t>(n);
+    noisy.insert(noisy.end(), clean.begin() + spans[i].offset, clean.begin() + spans[i].offset + spans[i].size);
+  }
+  WarningLog warnings = quiet();
+  const UbxLog log = decodeUbxBytes(noisy, "noisy.ubx", &warnings);
+  EXPECT_EQ(log.stream.frames, 300u);
+  EXPECT_EQ(log.stream.skippedBytes, junk);
+  std::size_t rawx = 0;
+  for (std::size_t i = 0; i < 300; ++i) rawx += spans[i].messageId == 0x15;
+  EXPECT_EQ(log.epochs.size(), rawx);
+}
+
+TEST(UbxBadInput, TruncatedLastMessageIsCountedWithItsOffset) {
+  SLIPGUARD_REQUIRE_SHARED(path, "longmont_walk/gnss_1730.ubx");
+  const auto clean = readBytes(path);
+  const auto spans = frameSpans(clean);
+  // Cut in the middle of the 100th RXM-RAWX.
+  std::size_t rawxSeen = 0, cutFrame = 0;
+  for (std::size_t i = 0; i < spans.size(); ++i)
+    if (spans[i].messageId == 0x15 && ++rawxSeen == 100) {
+      cutFrame = i;
+      break;
+    }
+  ASSERT_GT(cutFrame, 0u);
+  const std::uint64_t cutAt = spans[cutFrame].offset + spans[cutFrame].size / 2;
+  const std::vector<std::uint8_t> truncated(clean.begin(), clean.begin() + static_cast<std::ptrdiff_t>(cutAt));
+  WarningLog warnings;
+  std::ostringstream printed;
+  warnings.setSink(&printed);
+  const UbxLog log = decodeUbxBytes(truncated, "cut.ubx", &warnings);
+  EXPECT_EQ(log.epochs.size(), 99u);
+  EXPECT_EQ(warnings.count("ubx"), 1u);
+  EXPECT_NE(printed.str().find("cut.ubx: byte " + std::to_string(spans[cutFrame].offset) + ": truncated"),
+            std::string::npos)
+      << printed.str();
+  EXPECT_EQ(log.stream.frames, cutFrame);
+  EXPECT_EQ(log.stream.badChecksums, 0u);
+}
+
+TEST(UbxBadInput, ChecksumErrorEveryHundredMessagesIsCountedAndSkipped) {
+  SLIPGUARD_REQUIRE_SHARED(path, "longmont_walk/gnss_1730.ubx");
+  auto bytes = readBytes(path);
+  const UbxLog reference = decodeUbxBytes(bytes, path);
+  const auto spans = frameSpans(bytes);
+  std::size_t corrupted = 0, corruptedRawx = 0;
+  for (std::size_t i = 99; i < spans.size(); i += 100) {
+    bytes[spans[i].offset + spans[i].size - 1] ^= 0x5A;  // CK_B
+    ++corrupted;
+    corruptedRawx += spans[i].messageId == 0x15;
+  }
+  WarningLog warnings;
+  std::ostringstream printed;
+  warnings.setSink(&printed);
+  const UbxLog log = decodeUbxBytes(bytes, path, &warnings);
+  EXPECT_NE(printed.str().find("byte " + std::to_string(spans[99].offset) + ": UBX checksum error"), std::string::npos)
+      << printed.str();
+  EXPECT_EQ(log.stream.badChecksums, corrupted);
+  EXPECT_EQ(warnings.count("ubx"), corrupted);
+  EXPECT_EQ(log.stream.frames, spans.size() - corrupted);
+  EXPECT_EQ(log.epochs.size(), reference.epochs.size() - corruptedRawx);
+  // Every epoch left is one of the clean decoding's, with the same satellites.
+  std::size_t r = 0;
+  for (const auto& e : log.epochs) {
+    while (r < reference.epochs.size() && reference.epochs[r].time != e.time) ++r;
+    ASSERT_LT(r, reference.epochs.size()) << "an epoch the clean file does not have";
+    EXPECT_EQ(e.satellites.size(), reference.epochs[r].satellites.size());
+  }
+  std::cout << "[ measured ] " << spans.size() << " frames, " << corrupted << " corrupted (" << corruptedRawx
+            << " RXM-RAWX): " << log.epochs.size() << " of " << reference.epochs.size() << " epochs kept, "
+            << log.nav.kepler.size() << " of " << reference.nav.kepler.size() << " ephemerides\n";
+}
+
+TEST(UbxBadInput, InconsistentRawxLengthIsACountedWarning) {
+  // A well-formed frame (good checksum) whose RXM-RAWX says 3 measurements but holds 1.
+  std::vector<std::uint8_t> payload(16 + 32, 0);
+  payload[8] = 0x4D, payload[9] = 0x09;  // week 2381
+  payload[11] = 3;
+  auto bytes = makeUbxFrame(0x02, 0x15, payload);
+  const auto good = makeUbxFrame(0x01, 0x07, std::vector<std::uint8_t>(92, 0));  // a NAV-PVT, ignored
+  bytes.insert(bytes.begin(), good.begin(), good.end());
+  WarningLog warnings = quiet();
+  const UbxLog log = decodeUbxBytes(bytes, "short.ubx", &warnings);
+  EXPECT_EQ(log.counts.malformed, 1u);
+  EXPECT_EQ(log.counts.other, 1u);
+  EXPECT_EQ(warnings.count("ubx"), 1u);
+  EXPECT_TRUE(log.epochs.empty());
+}
+
+TEST(UbxBadInput, AnyChunkingGivesTheSameDecoding) {
+  SLIPGUARD_REQUIRE_SHARED(path, "longmont_walk/gnss_1730.ubx");
+  const auto bytes = readBytes(path);
+  const UbxLog whole = decodeUbxBytes(bytes, path);
+  UbxDecoder decoder(path);
+  std::mt19937 rng(3);
+  for (std::size_t i = 0; i < bytes.size();) {
+    const std::size_t n = std::min<std::size_t>(1 + rng() % 700, bytes.size() - i);
+    decoder.feed(bytes.data() + i, n);
+    i += n;
+  }
+  decoder.finish();
+  const UbxLog& chunked = decoder.log();
+  ASSERT_EQ(chunked.epochs.size(), whole.epochs.size());
+  EXPECT_EQ(chunked.stream.frames, whole.stream.frames);
+  EXPECT_EQ(chunked.stream.skippedBytes, whole.stream.skippedBytes);
+  EXPECT_EQ(chunked.nav.kepler.size(), whole.nav.kepler.size());
+  for (std::size_t e = 0; e < whole.epochs.size(); ++e) {
+    ASSERT_EQ(chunked.epochs[e].satellites.size(), whole.epochs[e].satellites.size());
+    for (std::size_t s = 0; s < whole.epochs[e].satellites.size(); ++s) {
+      const auto& a = chunked.epochs[e].satellites[s].values;
+      const auto& b = whole.epochs[e].satellites[s].values;
+      ASSERT_EQ(a.size(), b.size());
+      for (auto ia = a.begin(), ib = b.begin(); ia != a.end(); ++ia, ++ib) {
+        EXPECT_EQ(ia->first, ib->first);
+        EXPECT_EQ(ia->second.value, ib->second.value);
+        EXPECT_EQ(ia->second.lli, ib->second.lli);
+      }
+    }
+  }
+}
+
+}  // namespace
+}  // namespace slipguard::gnss
