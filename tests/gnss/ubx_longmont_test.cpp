@@ -9,6 +9,10 @@
 #include "slipguard/gnss/satellite_position.h"
 #include "slipguard/gnss/ubx_reader.h"
 
+#include "slipguard/core/constants.h"
+#include "slipguard/core/frames.h"
+
+#include <algorithm>
 #include <cstdio>
 #include <set>
 
@@ -180,6 +184,51 @@ TEST(UbxLongmont, GpsEphemeridesEqualConvbinsNav) {
             << reference.kepler.size() + reference.glonass.size() + reference.skippedRecords - compared << "\n";
   EXPECT_EQ(compared, 4u);
   EXPECT_EQ(gps, 4u);  // no GPS record beyond convbin's
+}
+
+// convbin's nav file holds no Galileo record (RTKLIB 2.4.3 assembles I/NAV only with word
+// type 0 and its time field), so the Galileo ephemerides decoded here are checked against the
+// log's own pseudoranges instead: at the first epoch, from the receiver's RTK position (the
+// first line of gnss_1730_sf.pos), C1C - range + c * satellite clock must agree between Galileo
+// and GPS to the atmosphere's few metres; one wrong bit in an orbit field is kilometres.
+TEST(UbxLongmont, GalileoEphemeridesAgreeWithThePseudoranges) {
+  SLIPGUARD_REQUIRE_SHARED(ubx, "longmont_walk/gnss_1730.ubx");
+  const UbxLog log = readUbxFile(ubx);
+  const Eigen::Vector3d receiver =
+      geodeticToEcef({40.0966916 * constants::kDegToRad, -105.1471665 * constants::kDegToRad, 1601.435});
+  const ObservationEpoch& epoch = log.epochs.front();
+  std::vector<double> gps;
+  std::vector<std::pair<std::string, double>> galileo;
+  for (const auto& eph : log.nav.kepler) {
+    const SatelliteObservation* obs = epoch.find(eph.sat);
+    if (!obs || !obs->find("C1C")) continue;
+    const double p = obs->find("C1C")->value;
+    const GpsTime transmit = epoch.time - p / constants::kSpeedOfLight;
+    const SatelliteState st = keplerSatelliteState(eph, transmit);
+    // Earth rotation during the flight (Sagnac), then the geometric range.
+    const double angle = earthRotationRate(eph.sat.system) * (p / constants::kSpeedOfLight);
+    const Eigen::Vector3d sat(std::cos(angle) * st.position.x() + std::sin(angle) * st.position.y(),
+                              -std::sin(angle) * st.position.x() + std::cos(angle) * st.position.y(),
+                              st.position.z());
+    const double residual =
+        p - (sat - receiver).norm() + constants::kSpeedOfLight * (st.clockBias - groupDelay(eph, "C1C"));
+    if (eph.sat.system == GnssSystem::Gps) gps.push_back(residual);
+    else galileo.emplace_back(eph.sat.toString(), residual);
+  }
+  ASSERT_GE(gps.size(), 4u);
+  ASSERT_GE(galileo.size(), 5u);
+  std::sort(gps.begin(), gps.end());
+  const double clock = gps[gps.size() / 2];  // the receiver clock (m), from GPS
+  double worst = 0.0;
+  std::cout << "[ measured ] receiver clock " << clock << " m from " << gps.size() << " GPS; GPS spread "
+            << gps.back() - gps.front() << " m; Galileo - clock:";
+  for (const auto& [sat, r] : galileo) {
+    std::cout << " " << sat << " " << r - clock;
+    worst = std::max(worst, std::abs(r - clock));
+  }
+  std::cout << " m\n";
+  EXPECT_LT(gps.back() - gps.front(), 30.0);
+  EXPECT_LT(worst, 30.0);
 }
 
 }  // namespace
