@@ -186,8 +186,8 @@ TEST(UbxLongmont, GpsEphemeridesEqualConvbinsNav) {
   EXPECT_EQ(gps, 4u);  // no GPS record beyond convbin's
 }
 
-// convbin's nav file holds no Galileo record (RTKLIB 2.4.3 assembles I/NAV only with word
-// type 0 and its time field), so the Galileo ephemerides decoded here are checked against the
+// convbin's nav file holds no Galileo record from this log (why was not traced in RTKLIB), so
+// the Galileo ephemerides decoded here are checked against the
 // log's own pseudoranges instead: at the first epoch, from the receiver's RTK position (the
 // first line of gnss_1730_sf.pos), C1C - range + c * satellite clock must agree between Galileo
 // and GPS to the atmosphere's few metres; one wrong bit in an orbit field is kilometres.
