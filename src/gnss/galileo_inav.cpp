@@ -94,6 +94,7 @@ GalileoInavDecoder::Result GalileoInavDecoder::addPage(const SatId& sat, const s
   e.crc = scaled(w3.signedField(88, 16), -5);
   e.crs = scaled(w3.signedField(104, 16), -5);
   e.accuracy = galileoSisaMetres(static_cast<int>(w3.unsignedField(120, 8)));
+  if (!(e.sqrtA > 1000.0 && e.sqrtA < 10000.0)) return Result::Invalid;  // no GNSS orbit (as the RINEX reader checks)
   // Word 4 (Table 43): Cic, Cis, toc and the E1/E5b clock (I/NAV).
   e.cic = scaled(w4.signedField(22, 16), -29);
   e.cis = scaled(w4.signedField(38, 16), -29);

@@ -106,6 +106,7 @@ GpsLnavDecoder::Result GpsLnavDecoder::addSubframe(const SatId& sat, const std::
   e.omega = static_cast<double>(splitSigned32(b3, 7)) * std::ldexp(1.0, -31) * kSemicircle;
   e.omegaDot = static_cast<double>(b3.signedField(at(9, 1), 24)) * std::ldexp(1.0, -43) * kSemicircle;
   e.idot = static_cast<double>(b3.signedField(at(10, 9), 14)) * std::ldexp(1.0, -43) * kSemicircle;
+  if (!(e.sqrtA > 1000.0 && e.sqrtA < 10000.0)) return Result::Invalid;  // no GNSS orbit (as the RINEX reader checks)
 
   // The week: the 10-bit WN of transmission resolved near the receiver time, then moved to
   // the week of toe (the RINEX week, "to go with TOE") when toe lies across a week boundary

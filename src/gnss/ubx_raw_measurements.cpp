@@ -2,10 +2,13 @@
 
 #include "ubx_fields.h"
 
+#include <cmath>
+
 namespace slipguard::gnss {
 namespace {
 constexpr std::size_t kHeaderBytes = 16, kMeasurementBytes = 32;
 constexpr int kMaxCarrierStdIndex = 5;  // RTKLIB's CPSTD_VALID: 5 * 0.004 m
+bool printable(double v) { return std::isfinite(v) && std::fabs(v) < 1e9; }
 }  // namespace
 
 bool ubxSatellite(int gnssId, int svId, SatId& sat) {
@@ -30,8 +33,8 @@ std::string ubxSignalCode(int gnssId, int sigId) {
     case 2:  // Galileo: E1 C, E1 B, E5a I, E5a Q, E5b I, E5b Q, E6 B, E6 C
       switch (sigId) { case 0: return "1C"; case 1: return "1B"; case 3: return "5I"; case 4: return "5Q"; case 5: return "7I"; case 6: return "7Q"; case 8: return "6B"; case 9: return "6C"; }
       break;
-    case 3:  // BeiDou: B1I D1/D2, B2I D1/D2, B1C pilot/data, B2a pilot/data
-      switch (sigId) { case 0: case 1: return "2I"; case 2: case 3: return "7I"; case 5: return "1P"; case 6: return "1D"; case 7: return "5P"; case 8: return "5D"; }
+    case 3:  // BeiDou: B1I D1/D2, B2I D1/D2, B3I D1, B1C pilot/data, B2a pilot/data, B3I D2
+      switch (sigId) { case 0: case 1: return "2I"; case 2: case 3: return "7I"; case 4: case 10: return "6I"; case 5: return "1P"; case 6: return "1D"; case 7: return "5P"; case 8: return "5D"; }
       break;
     case 5:  // QZSS: L1C/A, L1S, L2 CM, L2 CL, L5 I, L5 Q
       switch (sigId) { case 0: return "1C"; case 1: return "1Z"; case 4: return "2S"; case 5: return "2L"; case 8: return "5I"; case 9: return "5Q"; }
@@ -97,9 +100,17 @@ bool UbxRawxDecoder::decode(const std::vector<std::uint8_t>& payload, Observatio
       epoch.satellites.push_back(SatelliteObservation{sat, {}});
       obs = &epoch.satellites.back();
     }
-    // RINEX leaves zero values blank; so do we (a zero Doppler or C/N0 is "not measured").
-    if ((trkStat & 0x01) && prMes != 0.0) obs->values["C" + suffix].value = prMes;
-    const bool carrierValid = (trkStat & 0x02) && cpMes != -0.5 && cpMes != 0.0 && cpStdIndex <= kMaxCarrierStdIndex;
+    // RINEX leaves zero values blank; so do we (a zero Doppler or C/N0 is "not measured"). A
+    // value RINEX cannot print (not finite, or 1e9 and more, which convbin blanks) is dropped.
+    if ((trkStat & 0x01) && prMes != 0.0) {
+      if (printable(prMes)) obs->values["C" + suffix].value = prMes;
+      else ++droppedValues_;
+    }
+    bool carrierValid = (trkStat & 0x02) && cpMes != -0.5 && cpMes != 0.0 && cpStdIndex <= kMaxCarrierStdIndex;
+    if (carrierValid && !printable(cpMes)) {
+      ++droppedValues_;
+      carrierValid = false;
+    }
     // A slip seen while the carrier is invalid is carried to the next valid carrier; the
     // flag of a signal's first epoch is not (convbin's behaviour: an arc starts there anyway).
     lock.slipPending = lock.slipPending || slip;
@@ -109,7 +120,10 @@ bool UbxRawxDecoder::decode(const std::vector<std::uint8_t>& payload, Observatio
       v.lli = static_cast<std::uint8_t>((lock.slipPending || firstSeen ? 1 : 0) | (halfValid ? 0 : 2));
       lock.slipPending = false;
     }
-    if (doMes != 0.0) obs->values["D" + suffix].value = doMes;
+    if (doMes != 0.0) {
+      if (printable(doMes)) obs->values["D" + suffix].value = doMes;
+      else ++droppedValues_;
+    }
     if (cn0 != 0) obs->values["S" + suffix].value = cn0;
   }
   return true;

@@ -111,6 +111,12 @@ void UbxDecoder::finish() {
   }
   splitter_.finish();
   log_.stream = splitter_.stats();
+  log_.counts.unmappedMeasurements = rawx_.droppedMeasurements();
+  log_.counts.droppedValues = rawx_.droppedValues();
+  if (log_.counts.droppedValues > 0 && warnings_)
+    warnings_->warn(kCategory, std::to_string(log_.counts.droppedValues) +
+                                   " RXM-RAWX values not finite or beyond 1e9 (RINEX cannot hold them); left out",
+                    name_);
   // Header: the codes seen per system, in RINEX order.
   std::map<char, std::set<std::string>> seen;
   for (const auto& e : log_.epochs)

@@ -7,6 +7,8 @@
 #include "slipguard/core/error.h"
 #include "slipguard/gnss/ubx_reader.h"
 
+#include <cmath>
+#include <cstring>
 #include <random>
 #include <sstream>
 
@@ -164,6 +166,40 @@ TEST(UbxBadInput, InconsistentRawxLengthIsACountedWarning) {
   EXPECT_EQ(log.counts.other, 1u);
   EXPECT_EQ(warnings.count("ubx"), 1u);
   EXPECT_TRUE(log.epochs.empty());
+}
+
+TEST(UbxBadInput, ValuesRinexCannotHoldAreLeftOutAndCounted) {
+  // One GPS L1C/A measurement with a good checksum: pseudorange NaN, carrier 1e300, Doppler 5 Hz.
+  std::vector<std::uint8_t> payload(16 + 32, 0);
+  payload[8] = 0x4D, payload[9] = 0x09;  // week 2381
+  payload[11] = 1, payload[13] = 1;
+  const auto putDouble = [&](std::size_t at, double v) {
+    std::uint64_t bits;
+    std::memcpy(&bits, &v, 8);
+    for (int i = 0; i < 8; ++i) payload[at + i] = static_cast<std::uint8_t>(bits >> (8 * i));
+  };
+  putDouble(16, std::nan(""));
+  putDouble(24, 1e300);
+  const float doppler = 5.0f;
+  std::uint32_t dbits;
+  std::memcpy(&dbits, &doppler, 4);
+  for (int i = 0; i < 4; ++i) payload[32 + i] = static_cast<std::uint8_t>(dbits >> (8 * i));
+  payload[16 + 21] = 5;     // G05
+  payload[16 + 24] = 100;   // lock time 100 ms
+  payload[16 + 26] = 40;    // C/N0
+  payload[16 + 30] = 0x07;  // pseudorange and carrier valid, half cycle resolved
+  WarningLog warnings = quiet();
+  const UbxLog log = decodeUbxBytes(makeUbxFrame(0x02, 0x15, payload), "values.ubx", &warnings);
+  ASSERT_EQ(log.epochs.size(), 1u);
+  const SatelliteObservation* g05 = log.epochs[0].find(SatId::parse("G05"));
+  ASSERT_NE(g05, nullptr);
+  EXPECT_EQ(g05->find("C1C"), nullptr);
+  EXPECT_EQ(g05->find("L1C"), nullptr);
+  ASSERT_NE(g05->find("D1C"), nullptr);
+  EXPECT_EQ(g05->find("D1C")->value, 5.0);
+  EXPECT_EQ(g05->find("S1C")->value, 40.0);
+  EXPECT_EQ(log.counts.droppedValues, 2u);
+  EXPECT_EQ(warnings.count("ubx"), 1u);
 }
 
 TEST(UbxBadInput, AnyChunkingGivesTheSameDecoding) {

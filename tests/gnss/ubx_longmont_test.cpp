@@ -119,12 +119,19 @@ TEST(UbxLongmont, ObservationsEqualConvbinsRinex) {
             << log.counts.sfrbxSkipped << " not decoded), other " << log.counts.other << "\n[ measured ] left out for convbin:";
   for (const auto& [code, n] : leftOut) std::cout << " " << code << "=" << n;
   std::cout << "\n";
+  EXPECT_EQ(log.counts.unmappedMeasurements, 0u);
+  EXPECT_EQ(log.counts.droppedValues, 0u);
   EXPECT_EQ(log.header.types.at('G'), (std::vector<std::string>{"C1C", "L1C", "D1C", "S1C", "C2L", "L2L", "D2L",
                                                                  "S2L", "C5Q", "L5Q", "D5Q", "S5Q"}));
   EXPECT_EQ(log.header.types.at('E'), (std::vector<std::string>{"C1C", "L1C", "D1C", "S1C", "C5Q", "L5Q", "D5Q",
                                                                  "S5Q", "C6B", "L6B", "D6B", "S6B"}));
   EXPECT_EQ(log.header.types.at('C'),
-            (std::vector<std::string>{"C1P", "L1P", "D1P", "S1P", "C5P", "L5P", "D5P", "S5P"}));
+            (std::vector<std::string>{"C1P", "L1P", "D1P", "S1P", "C5P", "L5P", "D5P", "S5P", "C6I", "L6I", "D6I",
+                                      "S6I"}));
+  // The only exception to the comparison: signals convbin does not decode at all.
+  std::set<std::string> leftOutSignals;
+  for (const auto& [code, n] : leftOut) leftOutSignals.insert(code.substr(0, 1) + code.substr(2));
+  EXPECT_EQ(leftOutSignals, (std::set<std::string>{"C1P", "C5P", "C6I", "E5Q", "E6B", "G5Q"}));
 }
 
 // Relative agreement to the D19.12 field (12 significant digits) of the nav file.

@@ -18,7 +18,8 @@ class GalileoInavDecoder {
     Stored,        // a word of types 1-5 kept; no new complete ephemeris yet
     NewEphemeris,  // `out` holds an ephemeris not returned before for this satellite
     NotEphemeris,  // an alert page or another word type (almanac, SAR, spare, ...)
-    Invalid,       // even/odd parts out of order, or the CRC fails
+    Invalid,       // even/odd parts out of order, the CRC fails, word 4 names another
+                   // satellite, or a sqrt(A) of no GNSS orbit
   };
 
   /// `page`: the 240 bits of a nominal page, even part in bits 0-119 of the first four words

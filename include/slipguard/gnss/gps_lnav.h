@@ -19,7 +19,7 @@ class GpsLnavDecoder {
     NewEphemeris,  // `out` holds an ephemeris not returned before for this satellite
     Repeated,      // `out` holds the last one again, from a later frame (its transmission time)
     NotEphemeris,  // subframes 4 and 5 (almanac, ionosphere/UTC) are not decoded
-    Invalid,       // no TLM preamble or a subframe id outside 1-5
+    Invalid,       // no TLM preamble, a subframe id outside 1-5, or a sqrt(A) of no GNSS orbit
   };
 
   /// `words`: the subframe's ten 30-bit words, data bits d1..d24 in bits 29..6 (already

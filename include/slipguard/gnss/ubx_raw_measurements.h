@@ -38,6 +38,8 @@ class UbxRawxDecoder {
   /// GLONASS frequency channels seen (slot -> k), for the RINEX header.
   const std::map<int, int>& glonassChannels() const { return glonassChannels_; }
   std::size_t droppedMeasurements() const { return dropped_; }
+  /// Values left out because RINEX cannot hold them (not finite, or |v| >= 1e9).
+  std::size_t droppedValues() const { return droppedValues_; }
 
  private:
   struct LockState {
@@ -48,6 +50,7 @@ class UbxRawxDecoder {
   std::map<std::pair<SatId, std::string>, LockState> locks_;
   std::map<int, int> glonassChannels_;
   std::size_t dropped_ = 0;
+  std::size_t droppedValues_ = 0;
 };
 
 }  // namespace slipguard::gnss

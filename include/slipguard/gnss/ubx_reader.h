@@ -25,6 +25,8 @@ struct UbxMessageCounts {
   std::size_t sfrbxSkipped = 0;       // of those, systems/signals not decoded (or pages that fail)
   std::size_t malformed = 0;          // messages skipped for a bad length or content
   std::size_t other = 0;              // other messages (NAV-PVT, MON-..., ACK-...), ignored
+  std::size_t unmappedMeasurements = 0;  // RXM-RAWX measurements of unknown systems or signals
+  std::size_t droppedValues = 0;         // values RINEX cannot hold (not finite, |v| >= 1e9)
 };
 
 /// Everything decoded from a UBX log.
