@@ -91,7 +91,7 @@ void UbxDecoder::decodeSfrbx(const UbxFrame& frame) {
           break;
         }
     }
-    if (result == GpsLnavDecoder::Result::Invalid) ++log_.counts.sfrbxSkipped;
+    if (result == GpsLnavDecoder::Result::Invalid) ++log_.counts.navRejected;
     return;
   }
   if (known && sat.system == GnssSystem::Galileo && (version < 2 || sigId == 1) && numWords >= 8) {
@@ -99,7 +99,7 @@ void UbxDecoder::decodeSfrbx(const UbxFrame& frame) {
     for (int i = 0; i < 8; ++i) page[i] = word(i);
     const auto result = inav_.addPage(sat, page, eph);
     if (result == GalileoInavDecoder::Result::NewEphemeris) log_.nav.kepler.push_back(eph);
-    if (result == GalileoInavDecoder::Result::Invalid) ++log_.counts.sfrbxSkipped;
+    if (result == GalileoInavDecoder::Result::Invalid) ++log_.counts.navRejected;
     return;
   }
   ++log_.counts.sfrbxSkipped;

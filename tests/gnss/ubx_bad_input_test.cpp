@@ -202,6 +202,46 @@ TEST(UbxBadInput, ValuesRinexCannotHoldAreLeftOutAndCounted) {
   EXPECT_EQ(warnings.count("ubx"), 1u);
 }
 
+// Galileo pages carry a CRC-24Q: every real E1-B page of the log passes it, and any single
+// flipped bit of the 196 it covers (or of the CRC itself) makes the page rejected.
+TEST(UbxBadInput, GalileoPageWithAFlippedBitIsRejected) {
+  SLIPGUARD_REQUIRE_SHARED(path, "longmont_walk/gnss_1730.ubx");
+  const auto bytes = readBytes(path);
+  std::vector<std::array<std::uint32_t, 8>> pages;
+  std::vector<SatId> sats;
+  UbxFrameSplitter splitter([&](const UbxFrame& f) {
+    const auto& p = f.payload;
+    if (f.messageClass == 0x02 && f.messageId == 0x13 && p[0] == 2 && p[2] == 1 && p.size() >= 8 + 32) {
+      std::array<std::uint32_t, 8> page;
+      for (int i = 0; i < 8; ++i)
+        page[i] = p[8 + 4 * i] | (p[9 + 4 * i] << 8) | (p[10 + 4 * i] << 16) | (std::uint32_t(p[11 + 4 * i]) << 24);
+      pages.push_back(page);
+      sats.push_back(SatId{GnssSystem::Galileo, p[1]});
+    }
+  });
+  splitter.feed(bytes.data(), bytes.size());
+  ASSERT_GT(pages.size(), 100u);
+  GalileoInavDecoder good;
+  KeplerEphemeris eph;
+  std::size_t rejected = 0, flipsRejected = 0, flips = 0;
+  for (std::size_t i = 0; i < pages.size(); ++i)
+    rejected += good.addPage(sats[i], pages[i], eph) == GalileoInavDecoder::Result::Invalid;
+  EXPECT_EQ(rejected, 0u);
+  // Bit positions of the even part (0-113) and the odd part (128-233 incl. its CRC).
+  for (std::size_t n = 0; n < 20; ++n) {
+    for (int bit : {0, 1, 2, 40, 113, 128, 129, 140, 209, 210, 233}) {
+      auto page = pages[n];
+      page[bit / 32] ^= 1u << (31 - bit % 32);
+      GalileoInavDecoder decoder;
+      ++flips;
+      flipsRejected += decoder.addPage(sats[n], page, eph) == GalileoInavDecoder::Result::Invalid;
+    }
+  }
+  EXPECT_EQ(flipsRejected, flips);
+  std::cout << "[ measured ] " << pages.size() << " E1-B pages, all pass the CRC; " << flipsRejected << " of " << flips
+            << " single-bit flips rejected\n";
+}
+
 TEST(UbxBadInput, AnyChunkingGivesTheSameDecoding) {
   SLIPGUARD_REQUIRE_SHARED(path, "longmont_walk/gnss_1730.ubx");
   const auto bytes = readBytes(path);

@@ -116,7 +116,8 @@ TEST(UbxLongmont, ObservationsEqualConvbinsRinex) {
   std::cout << "[ measured ] " << log.epochs.size() << " epochs, " << satelliteEpochs << " satellite-epochs, "
             << values << " values, " << phases << " carrier phases, LLI slip " << slipFlags << ", half-cycle "
             << halfCycleFlags << "; RAWX " << log.counts.rawx << ", SFRBX " << log.counts.sfrbx << " ("
-            << log.counts.sfrbxSkipped << " not decoded), other " << log.counts.other << "\n[ measured ] left out for convbin:";
+            << log.counts.sfrbxSkipped << " not decoded, " << log.counts.navRejected << " rejected), other "
+            << log.counts.other << "\n[ measured ] left out for convbin:";
   for (const auto& [code, n] : leftOut) std::cout << " " << code << "=" << n;
   std::cout << "\n";
   EXPECT_EQ(log.counts.unmappedMeasurements, 0u);

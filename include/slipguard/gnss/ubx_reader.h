@@ -22,7 +22,8 @@ namespace slipguard::gnss {
 struct UbxMessageCounts {
   std::size_t rawx = 0;               // RXM-RAWX epochs kept
   std::size_t sfrbx = 0;              // RXM-SFRBX messages read
-  std::size_t sfrbxSkipped = 0;       // of those, systems/signals not decoded (or pages that fail)
+  std::size_t sfrbxSkipped = 0;       // of those, systems/signals not decoded (GLONASS, BeiDou, CNAV ...)
+  std::size_t navRejected = 0;        // of those, LNAV subframes / I/NAV pages failing their checks
   std::size_t malformed = 0;          // messages skipped for a bad length or content
   std::size_t other = 0;              // other messages (NAV-PVT, MON-..., ACK-...), ignored
   std::size_t unmappedMeasurements = 0;  // RXM-RAWX measurements of unknown systems or signals
