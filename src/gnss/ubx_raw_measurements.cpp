@@ -2,6 +2,7 @@
 
 #include "ubx_fields.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace slipguard::gnss {
@@ -126,6 +127,10 @@ bool UbxRawxDecoder::decode(const std::vector<std::uint8_t>& payload, Observatio
     }
     if (cn0 != 0) obs->values["S" + suffix].value = cn0;
   }
+  // A satellite none of whose measurements held a value has no line to write.
+  epoch.satellites.erase(std::remove_if(epoch.satellites.begin(), epoch.satellites.end(),
+                                        [](const SatelliteObservation& s) { return s.values.empty(); }),
+                         epoch.satellites.end());
   return true;
 }
 

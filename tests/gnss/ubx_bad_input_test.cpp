@@ -169,10 +169,12 @@ TEST(UbxBadInput, InconsistentRawxLengthIsACountedWarning) {
 }
 
 TEST(UbxBadInput, ValuesRinexCannotHoldAreLeftOutAndCounted) {
-  // One GPS L1C/A measurement with a good checksum: pseudorange NaN, carrier 1e300, Doppler 5 Hz.
-  std::vector<std::uint8_t> payload(16 + 32, 0);
+  // GPS L1C/A measurements with a good checksum: G05 with pseudorange NaN, carrier 1e300,
+  // Doppler 5 Hz; G07 with nothing valid (no line for it).
+  std::vector<std::uint8_t> payload(16 + 64, 0);
   payload[8] = 0x4D, payload[9] = 0x09;  // week 2381
-  payload[11] = 1, payload[13] = 1;
+  payload[11] = 2, payload[13] = 1;
+  payload[48 + 21] = 7;  // G07: trkStat, Doppler and C/N0 all zero
   const auto putDouble = [&](std::size_t at, double v) {
     std::uint64_t bits;
     std::memcpy(&bits, &v, 8);
@@ -191,6 +193,7 @@ TEST(UbxBadInput, ValuesRinexCannotHoldAreLeftOutAndCounted) {
   WarningLog warnings = quiet();
   const UbxLog log = decodeUbxBytes(makeUbxFrame(0x02, 0x15, payload), "values.ubx", &warnings);
   ASSERT_EQ(log.epochs.size(), 1u);
+  EXPECT_EQ(log.epochs[0].satellites.size(), 1u);
   const SatelliteObservation* g05 = log.epochs[0].find(SatId::parse("G05"));
   ASSERT_NE(g05, nullptr);
   EXPECT_EQ(g05->find("C1C"), nullptr);
