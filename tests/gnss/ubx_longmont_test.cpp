@@ -111,8 +111,13 @@ TEST(UbxLongmont, ObservationsEqualConvbinsRinex) {
     }
   }
   EXPECT_EQ(differences, 0u);
-  // Measured on the log: 536 epochs, 8742 satellite-epochs, 32813 values of which 8742
-  // carrier phases... (printed for the README).
+  // The README quotes these: 536 epochs, 9001 satellite-epochs, 46637 values, 8432 carriers
+  // (260 slip and 1118 half-cycle flags).
+  EXPECT_EQ(satelliteEpochs, 9001u);
+  EXPECT_EQ(values, 46637u);
+  EXPECT_EQ(phases, 8432u);
+  EXPECT_EQ(slipFlags, 260u);
+  EXPECT_EQ(halfCycleFlags, 1118u);
   std::cout << "[ measured ] " << log.epochs.size() << " epochs, " << satelliteEpochs << " satellite-epochs, "
             << values << " values, " << phases << " carrier phases, LLI slip " << slipFlags << ", half-cycle "
             << halfCycleFlags << "; RAWX " << log.counts.rawx << ", SFRBX " << log.counts.sfrbx << " ("
