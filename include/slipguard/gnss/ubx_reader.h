@@ -2,10 +2,10 @@
 // A u-blox UBX log or stream to observation epochs and broadcast ephemerides: RXM-RAWX
 // (ubx_raw_measurements.h) and RXM-SFRBX (class 0x02, id 0x13; Interface Description 3.15.4)
 // for GPS L1 C/A LNAV (gps_lnav.h) and Galileo E1-B I/NAV (galileo_inav.h). Navigation data of
-// the other systems and signals (GLONASS, BeiDou, SBAS, CNAV) are counted and skipped: take
-// them from RTCM or a RINEX navigation file. Bytes that fail the checksum are counted and
-// skipped (ubx_frame.h); a malformed message is skipped with a counted warning (category "ubx")
-// naming its byte offset. The decoder is fed bytes in chunks, so any transport can drive it.
+// the other systems and signals (GLONASS, BeiDou, QZSS, SBAS, GPS CNAV, Galileo E5b I/NAV) are
+// counted and skipped: take them from RTCM or a RINEX navigation file. Bytes that fail the
+// checksum are counted and skipped (ubx_frame.h); a malformed message is skipped with a counted
+// warning (category "ubx") naming its byte offset. The decoder is fed bytes in chunks, so any transport can drive it.
 #include "slipguard/core/warnings.h"
 #include "slipguard/gnss/galileo_inav.h"
 #include "slipguard/gnss/gps_lnav.h"
