@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Builds the libFuzzer targets of the RINEX readers with clang (ASan + UBSan) in build-fuzz/ and
+# Builds the libFuzzer targets of the RINEX readers and the Compact RINEX decoder with clang (ASan + UBSan) in build-fuzz/ and
 # runs each for SECONDS (default 60), seeded with the first few KB of the shared data's RINEX
 # files (made at run time; nothing is copied into the repository). Exits non-zero on a crash,
 # a sanitizer report, a leak or a timeout; the offending input is kept in build-fuzz/crashes/.
@@ -20,7 +20,7 @@ fi
 cmake -S "$ROOT" -B "$BUILD" -DCMAKE_CXX_COMPILER="$CXX_FUZZ" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -gline-tables-only" \
   -DSLIPGUARD_FUZZ=ON -DSLIPGUARD_TESTS=OFF >/dev/null
-TARGETS=(fuzz_rinex_obs fuzz_rinex_nav)
+TARGETS=(fuzz_rinex_obs fuzz_rinex_nav fuzz_compact_rinex)
 cmake --build "$BUILD" -j "$JOBS" --target "${TARGETS[@]}" >/dev/null
 
 # Seed corpora: heads of the real files (header plus a few epochs or records).
@@ -42,11 +42,12 @@ make_seeds obs "$SHARED"/nagoya_static/rover.obs "$SHARED"/geonet_0759_3040/0759
   "$SHARED"/sept_3034/3034265G.21O "$SHARED"/longmont_walk/gnss_1730.obs "$SHARED"/sim_drive_a/rover.obs
 make_seeds nav "$SHARED"/nagoya_static/base.nav "$SHARED"/geonet_0759_3040/07590920.05n \
   "$SHARED"/sept_3034/SEPT2650.21P "$SHARED"/longmont_walk/gnss_1730.nav
+make_seeds compact_rinex "$SHARED"/hatanaka/*.21d "$SHARED"/hatanaka/*.crx
 
 status=0
 mkdir -p "$BUILD/crashes"
 for target in "${TARGETS[@]}"; do
-  kind="${target#fuzz_rinex_}"
+  kind="${target#fuzz_}"; kind="${kind#rinex_}"  # obs, nav, compact_rinex
   corpus="$BUILD/corpus/$kind"
   mkdir -p "$corpus"
   log="$BUILD/$target.log"

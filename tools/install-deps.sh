@@ -7,7 +7,7 @@ set -euo pipefail
 PACKAGES=(
   build-essential cmake g++ clang libclang-rt-14-dev
   libceres-dev libeigen3-dev libsuitesparse-dev libgeographiclib-dev
-  libyaml-cpp-dev libcli11-dev libgtest-dev libbenchmark-dev
+  libyaml-cpp-dev libcli11-dev libgtest-dev libbenchmark-dev libarchive-dev
   rtklib gpsbabel python3 python3-numpy python3-matplotlib
 )
 

@@ -2,6 +2,7 @@
 // section 5.4 / Tables A5-A14; RINEX 2.11 Tables A4, A11): a record whose numbers do not parse
 // is skipped with a counted warning; structural problems of the header stop the read.
 #include "slipguard/gnss/rinex_nav.h"
+#include "slipguard/gnss/rinex_input.h"
 
 #include "rinex_nav_fields.h"
 #include "slipguard/core/error.h"
@@ -353,11 +354,8 @@ NavigationData readRinexNavText(const std::string& text, const std::string& name
 }
 
 NavigationData readRinexNav(const std::string& path, WarningLog* warnings) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw Error("cannot open navigation file", path, 0);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return readRinexNavText(text.str(), path, warnings);
+  // Plain, gzip or compress (rinex_input.h).
+  return readRinexNavText(readRinexText(path), path, warnings);
 }
 
 NavigationData readRinexNavFiles(const std::vector<std::string>& paths, WarningLog* warnings) {
