@@ -5,6 +5,7 @@
 
 #include "rinex_obs_fields.h"
 #include "slipguard/core/error.h"
+#include "slipguard/gnss/rinex_input.h"
 
 #include <algorithm>
 #include <istream>
@@ -25,9 +26,8 @@ constexpr const char* kCategory = "rinex_obs";
 
 RinexObsReader::RinexObsReader(const std::string& path, WarningLog* warnings)
     : name_(path), warnings_(warnings ? warnings : &ownWarnings_) {
-  file_ = std::make_unique<std::ifstream>(path, std::ios::binary);
-  if (!*file_) throw Error("cannot open RINEX observation file", path);
-  in_ = file_.get();
+  input_ = std::make_unique<RinexInput>(path);  // plain, gzip, compress or Compact RINEX
+  in_ = &input_->stream();
   readHeader();
 }
 
@@ -123,10 +123,18 @@ bool RinexObsReader::parseSatelliteValues2(const std::vector<std::string>& codes
 // Epochs must advance: a repeated or earlier epoch (a concatenated or spliced file) would be
 // positioned twice or out of order, and pairing a rover with a base epoch (EpochPairReader)
 // assumes increasing times. Cycle-slip records carry the time of their epoch and are exempt.
+// Over a list of files (rinex_obs_file_list.cpp) the end of one goes on with the next, and the
+// epochs the next one repeats at its start are dropped here, with their own warning.
 RinexObsReader::Record RinexObsReader::readRecord(ObservationEpoch& epoch) {
   for (;;) {
     const Record r = rinex2_ ? readRecord2(epoch) : readRecord3(epoch);
+    if (r == Record::End && openNextFile()) continue;
     if (r != Record::Observations) return r;
+    if (haveLastEpoch_ && !(epoch.time > lastEpochTime_) && joined_ && !epochFromThisFile_) {
+      skipEpoch("epoch " + epoch.time.toCalendarString(7) + " GPST is in the previous file too (a duplicate where the files meet)",
+                recordLine_);
+      continue;
+    }
     if (haveLastEpoch_ && !(epoch.time > lastEpochTime_)) {
       skipEpoch("epoch " + epoch.time.toCalendarString(7) + " GPST is not after the previous one (" +
                     lastEpochTime_.toCalendarString(7) + ")",
@@ -135,6 +143,7 @@ RinexObsReader::Record RinexObsReader::readRecord(ObservationEpoch& epoch) {
     }
     lastEpochTime_ = epoch.time;
     haveLastEpoch_ = true;
+    epochFromThisFile_ = true;
     return r;
   }
 }

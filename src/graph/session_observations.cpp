@@ -213,8 +213,8 @@ struct SessionReader::State {
   State(const io::SolveConfig& config, WarningLog& warnings)
       : nav(gnss::readRinexNavFiles(config.nav, &warnings)),
         store(nav),
-        rover(config.rover, &warnings),
-        base(config.base, &warnings) {}
+        rover(config.roverPaths(), &warnings),
+        base(config.basePaths(), &warnings) {}
   gnss::NavigationData nav;
   gnss::EphemerisStore store;
   gnss::RinexObsReader rover, base;

@@ -20,6 +20,27 @@ std::string inputFile(const YAML::Node& root, const std::string& key, const std:
   return path;
 }
 
+// One file or a non-empty list of files, each relative to the config and existing.
+std::vector<std::string> inputFiles(const YAML::Node& root, const std::string& key, const std::string& file,
+                                    const std::string& what) {
+  const YAML::Node node = root[key];
+  if (!node) throw Error("missing key '" + key + "' (" + what + ")", file);
+  std::vector<std::string> paths;
+  if (node.IsScalar()) {
+    paths.push_back(inputFile(root, key, file));
+  } else if (node.IsSequence() && node.size() > 0) {
+    for (const auto& n : node) {
+      if (!n.IsScalar()) throw Error("'" + key + "': expected a file name in the list", file, lineOf(n));
+      const std::string p = resolveRelativeTo(file, n.as<std::string>());
+      if (!std::filesystem::is_regular_file(p)) throw Error("'" + key + "': file not found: " + p, file, lineOf(n));
+      paths.push_back(p);
+    }
+  } else {
+    throw Error("'" + key + "': expected a file or a list of files", file, lineOf(node));
+  }
+  return paths;
+}
+
 double positive(const YAML::Node& root, const std::string& key, const std::string& file, double fallback) {
   if (!root[key]) return fallback;
   const double v = yamlDouble(root, key, file);
@@ -58,21 +79,11 @@ SolveConfig readSolveConfig(const std::string& path) {
 
   SolveConfig c;
   c.path = path;
-  c.rover = inputFile(root, "rover", path);
-  c.base = inputFile(root, "base", path);
-  const YAML::Node nav = root["nav"];
-  if (!nav) throw Error("missing key 'nav' (broadcast navigation file or list of files)", path);
-  if (nav.IsScalar()) {
-    c.nav.push_back(inputFile(root, "nav", path));
-  } else if (nav.IsSequence() && nav.size() > 0) {
-    for (const auto& n : nav) {
-      const std::string p = resolveRelativeTo(path, n.as<std::string>());
-      if (!std::filesystem::is_regular_file(p)) throw Error("'nav': file not found: " + p, path, lineOf(n));
-      c.nav.push_back(p);
-    }
-  } else {
-    throw Error("'nav': expected a file or a list of files", path, lineOf(nav));
-  }
+  c.roverFiles = inputFiles(root, "rover", path, "the rover's RINEX observation file or list of files");
+  c.baseFiles = inputFiles(root, "base", path, "the base's RINEX observation file or list of files");
+  c.rover = c.roverFiles.front();
+  c.base = c.baseFiles.front();
+  c.nav = inputFiles(root, "nav", path, "broadcast navigation file or list of files");
 
   if (root["base_position_ecef"] && root["base_position_llh"])
     throw Error("give base_position_ecef or base_position_llh, not both", path, lineOf(root["base_position_llh"]));

@@ -20,6 +20,7 @@
 // backwards time) is skipped with a counted warning (WarningLog category "rinex_obs"), and reading goes on at the
 // next epoch. An unknown observation type in the header is kept under its name with a warning.
 #include "slipguard/core/warnings.h"
+#include "slipguard/gnss/rinex_input.h"
 #include "slipguard/gnss/types.h"
 
 #include <fstream>
@@ -32,9 +33,16 @@ namespace slipguard::gnss {
 
 class RinexObsReader {
  public:
-  /// Opens `path` and reads its header; throws slipguard::Error if it cannot.
+  /// Opens `path` (plain, gzip, compress or Compact RINEX: see rinex_input.h) and reads its
+  /// header; throws slipguard::Error if it cannot.
   /// Warnings go to `warnings` when given (it must outlive the reader), else to an own log.
   explicit RinexObsReader(const std::string& path, WarningLog* warnings = nullptr);
+  /// Reads several files of one receiver (hourly or 15-minute pieces) as one: they are taken in
+  /// the order of their first epochs, an epoch that is not after the one before (the same
+  /// epoch at the edge of two files) is dropped with a counted warning, and header() is the
+  /// first file's with the observation types of all of them. Throws slipguard::Error if the
+  /// list is empty or the headers disagree on the marker, receiver, antenna or its offsets.
+  explicit RinexObsReader(const std::vector<std::string>& paths, WarningLog* warnings = nullptr);
   /// Reads from a stream (tests, fuzzing); `name` is used in messages.
   RinexObsReader(std::istream& in, const std::string& name, WarningLog* warnings = nullptr);
   ~RinexObsReader();
@@ -61,6 +69,9 @@ class RinexObsReader {
   enum class Record { Observations, Slips, End };
 
   void readHeader();
+  void resetFileState();
+  bool openNextFile();
+  void joinHeader(const ObservationHeader& other, const std::string& otherName);
   void parseHeaderLine(const std::string& label);
   void finishHeader();
   bool readLine();
@@ -86,7 +97,10 @@ class RinexObsReader {
   bool looksLikeEpochLine2() const;
   void applySlips(ObservationEpoch& epoch);
 
-  std::unique_ptr<std::ifstream> file_;
+  std::unique_ptr<RinexInput> input_;
+  std::vector<std::string> nextFiles_;  // files still to read after this one, in time order
+  bool joined_ = false;                 // reading the second or a later file of a list
+  bool epochFromThisFile_ = false;      // an epoch of the current file has been returned
   std::istream* in_ = nullptr;
   std::string name_;
   WarningLog ownWarnings_;

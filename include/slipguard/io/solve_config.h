@@ -14,10 +14,15 @@ namespace slipguard::io {
 struct SolveConfig {
   std::string path;  // the YAML file itself (for messages)
 
-  // Inputs.
+  // Inputs. rover, base and nav each take one file or a list (pieces of one session, joined in
+  // time order: RinexObsReader's list constructor); rover and base are the first of their lists.
   std::string rover, base;
+  std::vector<std::string> roverFiles, baseFiles;
   std::vector<std::string> nav;
   std::optional<Eigen::Vector3d> basePositionEcef;  // default: the base file's APPROX POSITION
+  /// roverFiles, or {rover} where only that is set.
+  std::vector<std::string> roverPaths() const { return roverFiles.empty() ? std::vector<std::string>{rover} : roverFiles; }
+  std::vector<std::string> basePaths() const { return baseFiles.empty() ? std::vector<std::string>{base} : baseFiles; }
   std::string imu, cluster;                         // empty: GNSS-only
   std::vector<int> imuSelect;                       // empty: every IMU of the cluster
   std::string imuNoise;  // noise model YAML (`fuse --noise`); empty: from the log's static stretches
