@@ -1,8 +1,9 @@
 # Example configuration of `slipguard solve` (every key; paths are relative to this file).
 # tools/demo.sh solves its simulated drive (demo_out/sim) with it: with the 4 IMUs, with
 # --imu-select 0 and with --no-imu.
-rover: ../demo_out/sim/rover.obs         # rover RINEX 2.1x / 3.0x observations
-base: ../demo_out/sim/base.obs           # base station observations
+rover: ../demo_out/sim/rover.obs         # rover RINEX 2.1x / 3.0x observations (plain, .gz, .Z or Hatanaka;
+                                         # or a list of pieces of one session: [a.obs, b.crx.gz])
+base: ../demo_out/sim/base.obs           # base station observations (the same)
 nav: [../demo_out/sim/brdc.nav]          # one or more broadcast navigation files (merged)
 # base_position_ecef: [x, y, z]          # m; or base_position_llh: [lat_deg, lon_deg, h_m];
                                          # default: APPROX POSITION XYZ of the base file
