@@ -4,7 +4,6 @@
 
 #include "slipguard/core/error.h"
 
-#include <cstdlib>
 #include <istream>
 #include <set>
 
@@ -13,8 +12,6 @@ namespace slipguard::gnss {
 namespace {
 
 std::string label(const std::string& line) { return line.size() > 60 ? line.substr(60) : std::string(); }
-
-bool startsWith(const std::string& s, const char* prefix) { return s.rfind(prefix, 0) == 0; }
 
 // Text differencing (Hatanaka 2008, 3.1): ' ' keeps the old character, '&' makes it a blank,
 // anything else replaces it; characters past the end of the difference are kept.

@@ -37,6 +37,13 @@ FileStart lookAtFile(const std::string& path, ObservationHeader& header) {
 RinexObsReader::RinexObsReader(const std::vector<std::string>& paths, WarningLog* warnings)
     : warnings_(warnings ? warnings : &ownWarnings_) {
   if (paths.empty()) throw Error("no RINEX observation file given");
+  if (paths.size() == 1) {  // one file: read as by the path constructor, without a first look
+    name_ = paths.front();
+    input_ = std::make_unique<RinexInput>(name_);
+    in_ = &input_->stream();
+    readHeader();
+    return;
+  }
   std::vector<FileStart> files;
   std::vector<ObservationHeader> headers;
   for (const auto& path : paths) {
