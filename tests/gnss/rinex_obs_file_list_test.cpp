@@ -1,12 +1,14 @@
 // RinexObsReader over a list of files: nagoya's rover cut in two at an arbitrary epoch (the
 // second piece gzipped, one epoch in both, listed out of order) reads as the whole file; headers
-// that are not one receiver's are an error naming the file.
+// that are not one receiver's are an error naming the file; pieces with other observation types
+// are joined code by code.
 #include "observation_compare.h"
 #include "rinex_split.h"
 #include "test_support.h"
 
 #include "slipguard/core/error.h"
 #include "slipguard/gnss/rinex_obs_reader.h"
+#include "slipguard/gnss/rinex_obs_writer.h"
 
 namespace slipguard::gnss {
 namespace {
@@ -31,6 +33,40 @@ TEST(RinexObsFileList, TwoPiecesReadAsTheWholeFile) {
   RinexObsReader single(rover);
   EXPECT_EQ(joined.header().types, single.header().types);
   EXPECT_EQ(joined.header().markerName, single.header().markerName);
+}
+
+TEST(RinexObsFileList, PiecesWithOtherObservationTypesJoinByCode) {
+  SLIPGUARD_REQUIRE_SHARED(rover, "nagoya_static/rover.obs");
+  const std::string dir = test::scratchDir();
+  const std::size_t at = 200;
+  const test::RinexPieces pieces = test::splitRinex3(test::readFile(rover), at);
+  test::writeFile(dir + "/a.obs", pieces.first);
+  test::writeFile(dir + "/b_full.obs", pieces.second);
+  // The second piece without GPS's first observation type, and so with other columns.
+  RinexObsReader full(dir + "/b_full.obs");
+  ObservationHeader header = full.header();
+  ASSERT_GE(header.types['G'].size(), 2u);
+  const std::string dropped = header.types['G'].front();
+  header.types['G'].erase(header.types['G'].begin());
+  {
+    RinexObsWriter writer(dir + "/b.obs", header);
+    for (ObservationEpoch e; full.next(e);) {
+      for (auto& sat : e.satellites)
+        if (sat.sat.systemChar() == 'G') sat.values.erase(dropped);
+      writer.write(e);
+    }
+    writer.close();
+  }
+  RinexObsReader joined({dir + "/a.obs", dir + "/b.obs"});
+  std::vector<ObservationEpoch> epochs;
+  for (ObservationEpoch e; joined.next(e);) epochs.push_back(e);
+  auto expected = test::readAllEpochs(rover);
+  for (std::size_t i = at; i < expected.size(); ++i)
+    for (auto& sat : expected[i].satellites)
+      if (sat.sat.systemChar() == 'G') sat.values.erase(dropped);
+  EXPECT_EQ(test::observationDifferences(expected, epochs), "") << "without " << dropped << " from epoch " << at;
+  const auto& types = joined.header().types.at('G');
+  EXPECT_NE(std::find(types.begin(), types.end(), dropped), types.end());  // the union of both pieces
 }
 
 TEST(RinexObsFileList, AnotherReceiversFileIsAnErrorNamingIt) {
