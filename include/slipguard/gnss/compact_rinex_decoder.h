@@ -72,10 +72,7 @@ class CompactRinexDecoder {
   std::string name_;
   long lineNumber_ = 0;
   bool version3_ = false;
-  bool inHeader_ = true;
   std::map<char, int> typeCount_;  // observables per system ('*': RINEX 2, all systems)
-  int pendingTypes_ = 0;           // RINEX 3: types still to come on continuation lines
-  char pendingSystem_ = 0;
   std::string epochLine_;          // the last epoch line, decoded (CRINEX layout)
   Differences clock_;
   std::map<std::string, SatelliteState> satellites_;
