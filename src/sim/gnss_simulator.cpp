@@ -85,6 +85,7 @@ GnssRunSummary GnssSimulator::run(const std::string& roverPath, const std::strin
   const GnssSpec& g = sc.gnss;
   GnssRunSummary summary;
   slips_.clear();
+  ambiguities_.clear();
 
   const auto periodUs = static_cast<std::int64_t>(std::llround(1e6 / g.rate_hz));
   const auto endUs = static_cast<std::int64_t>(std::llround(sc.duration_s * 1e6));
@@ -256,6 +257,8 @@ GnssRunSummary GnssSimulator::run(const std::string& roverPath, const std::strin
           }
           arc.ambiguity = fresh;
           arc.tracked = arc.everTracked = true;
+          for (std::size_t b = 0; b < carriers.size(); ++b)
+            ambiguities_.push_back({tag, rx.rover ? "rover" : "base", sat.toString(), carriers[b], fresh[b]});
         } else {
           continuing.push_back(sat);
         }
@@ -295,6 +298,7 @@ GnssRunSummary GnssSimulator::run(const std::string& roverPath, const std::strin
           ArcState& arc = rx.arcs[sat];
           for (std::size_t b : bandsHit) {
             arc.ambiguity[b] += cycles;
+            ambiguities_.push_back({tag, "rover", sat.toString(), (*carriers)[b], arc.ambiguity[b]});
             if (flag) lli[sat][b] = 1;
             slips_.push_back({tag, sat.toString(), (*carriers)[b], cycles, flag, "injected"});
             ++summary.injected;

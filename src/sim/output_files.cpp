@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <ostream>
+#include <tuple>
 
 namespace slipguard::sim {
 
@@ -124,6 +125,19 @@ void writeSlipsTruth(const std::string& path, std::vector<SlipRecord> slips) {
   for (const SlipRecord& s : slips)
     out << s.time.toString(3) << "," << s.sat << "," << s.signal << "," << s.cycles << "," << (s.lli ? 1 : 0) << "," << s.kind
         << "\n";
+  file.commit();
+}
+
+void writeAmbiguitiesTruth(const std::string& path, std::vector<AmbiguityTruthRecord> records) {
+  std::stable_sort(records.begin(), records.end(), [](const AmbiguityTruthRecord& a, const AmbiguityTruthRecord& b) {
+    if (a.time != b.time) return a.time < b.time;
+    return std::tie(a.receiver, a.sat, a.signal) < std::tie(b.receiver, b.sat, b.signal);
+  });
+  io::AtomicFile file(path);
+  std::ostream& out = file.stream();
+  out << "gpst,receiver,sat,signal,integer\n";
+  for (const AmbiguityTruthRecord& r : records)
+    out << r.time.toString(3) << ',' << r.receiver << ',' << r.sat << ',' << r.signal << ',' << r.integer << '\n';
   file.commit();
 }
 

@@ -136,6 +136,8 @@ SimulationSummary simulateInto(const Scenario& scenario, const std::filesystem::
     summary.files.push_back("base.obs");
     writeSlipsTruth((dir / "slips_truth.csv").string(), gnssSim.slips());
     summary.files.push_back("slips_truth.csv");
+    writeAmbiguitiesTruth((dir / "ambiguities_truth.csv").string(), gnssSim.ambiguities());
+    summary.files.push_back("ambiguities_truth.csv");
     summary.gnssEpochs = g.epochs;
     summary.satellites = g.roverSatellites;
     summary.slipsInjected = g.injected;

@@ -52,6 +52,8 @@ class GnssSimulator {
 
   /// The slips of the rover (injected and reacquisitions), after run().
   const std::vector<SlipRecord>& slips() const { return slips_; }
+  /// Every carrier's integer ambiguity (rover and base) from the epoch it holds, after run().
+  const std::vector<AmbiguityTruthRecord>& ambiguities() const { return ambiguities_; }
 
  private:
   const Scenario& scenario_;
@@ -60,6 +62,7 @@ class GnssSimulator {
   gnss::IonosphereCoefficients ionosphere_;
   std::vector<gnss::SatId> satellites_;
   std::vector<SlipRecord> slips_;
+  std::vector<AmbiguityTruthRecord> ambiguities_;
 };
 
 }  // namespace slipguard::sim

@@ -68,4 +68,17 @@ struct SlipRecord {
 /// slips_truth.csv, sorted by time, then satellite and signal.
 void writeSlipsTruth(const std::string& path, std::vector<SlipRecord> slips);
 
+/// The integer ambiguity of one receiver's carrier from `time` on (until its next record): the
+/// simulated phase is range / lambda + integer + a fractional offset per receiver and carrier
+/// that cancels in a double difference.
+struct AmbiguityTruthRecord {
+  GpsTime time;
+  std::string receiver;  // "rover" or "base"
+  std::string sat, signal;
+  long integer = 0;
+};
+/// ambiguities_truth.csv (`gpst,receiver,sat,signal,integer`), sorted by time, then receiver,
+/// satellite and signal.
+void writeAmbiguitiesTruth(const std::string& path, std::vector<AmbiguityTruthRecord> records);
+
 }  // namespace slipguard::sim
