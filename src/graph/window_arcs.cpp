@@ -53,6 +53,7 @@ void WindowSmoother::addArcBlock(int id, std::optional<SlipDecisionRecord> slip)
   const std::size_t known = fixedClass_.size();
   fixedClass_.resize(arcs_.size());
   std::iota(fixedClass_.begin() + static_cast<std::ptrdiff_t>(known), fixedClass_.end(), static_cast<int>(known));
+  offsetToParent_.resize(arcs_.size(), 0);
   AmbiguityArc& arc = arcs_[id];
   problem_->AddParameterBlock(&arc.value, 1);
   activeArcs_.insert(id);
@@ -189,7 +190,7 @@ void WindowSmoother::decidePendingSlips(const Linearization& lin) {
     slip.decision.note = note;
     if (!integer) return;
     addHold(p.arc, p.previous, *integer);
-    join(p.arc, p.previous);
+    join(p.arc, p.previous, static_cast<long long>(*integer));
     slip.decision.repairedCycles = static_cast<long long>(*integer);
     slip.decision.status = *integer == 0.0 ? "rejected" : "repaired";  // 0: no slip, the arc goes on
     slip.repairLatencyEpochs = headIndex - slip.epochIndex;
@@ -343,7 +344,7 @@ bool WindowSmoother::resolveAmbiguities(const Linearization& lin) {
     solve();
     return true;
   }
-  for (const std::size_t h : added) join(holds_[h].arc, holds_[h].refArc);
+  for (const std::size_t h : added) join(holds_[h].arc, holds_[h].refArc, std::llround(holds_[h].integer));
   stats_.holds += added.size();
   lastRatio_ = r.final.ratio;
   return true;
@@ -353,7 +354,7 @@ ceres::ResidualBlockId WindowSmoother::addHold(int arc, int refArc, double integ
   const double sigma = options_.smoother.problem.holdSigma;
   const ceres::ResidualBlockId block = problem_->AddResidualBlock(
       factors::DdAmbiguityHoldFactor::Create(integer, sigma), nullptr, &arcs_[arc].value, &arcs_[refArc].value);
-  holds_.push_back(Hold{arc, refArc, block});
+  holds_.push_back(Hold{arc, refArc, block, integer});
   return block;
 }
 

@@ -70,7 +70,11 @@ void printLive(std::ostream& out, const EpochSolution& e, double latency) {
 }
 
 // ambiguities.csv with the batch's columns: an arc's reference is its fixed class (the arcs held
-// together with it; itself when float), the DD against it as last solved, fixed when held.
+// together with it; itself when float). fixed_dd_cycles: N(arc) - N(ref), the integers of the
+// holds that join them added up (io/ambiguity_scoring.h says what the integers mean, batch and
+// window alike); float_dd_cycles: the values' difference as last solved, where both arcs are
+// still in the window (else empty: a marginalised arc's value is no longer differenced in the
+// window's current common shift).
 void writeWindowArcs(std::ostream& out, const WindowSmoother& smoother) {
   out << "arc,sat,signal,base_signal,first_gpst,last_gpst,epochs,start,ref_arc,float_dd_cycles,sigma_cycles,"
          "fixed_dd_cycles\n";
@@ -80,13 +84,14 @@ void writeWindowArcs(std::ostream& out, const WindowSmoother& smoother) {
     const auto [first, last] = smoother.arcSpan(arc.id);
     const int ref = smoother.fixedClassOf(arc.id);
     const double dd = arc.value - arcs[ref].value;
-    std::snprintf(buf, sizeof buf, "%.4f", dd);
+    if (smoother.inWindow(arc.id) && smoother.inWindow(ref)) std::snprintf(buf, sizeof buf, "%.4f", dd);
+    else buf[0] = '\0';
     out << arc.id << ',' << arc.sat.toString() << ',' << arc.code << ',' << arc.baseCode << ',' << first.toString()
         << ',' << last.toString() << ',' << arc.epochs << ',' << toString(arc.start) << ',' << ref << ',';
     // GLONASS FDMA: float only, and no DD in cycles (a wavelength per satellite).
     if (arc.fdma()) out << ",,";
     else out << buf << ",,";
-    if (ref != arc.id) out << std::llround(dd);
+    if (ref != arc.id) out << smoother.heldDifferenceToClass(arc.id);
     out << '\n';
   }
 }

@@ -440,9 +440,25 @@ int WindowSmoother::classOf(int arc) const {
   return a;
 }
 
-void WindowSmoother::join(int a, int b) {
+long long WindowSmoother::heldDifferenceToClass(int arc) const {
+  long long sum = 0;
+  for (int a = arc; fixedClass_[static_cast<std::size_t>(a)] != a; a = fixedClass_[static_cast<std::size_t>(a)])
+    sum += offsetToParent_[static_cast<std::size_t>(a)];
+  return sum;
+}
+
+void WindowSmoother::join(int a, int b, long long integer) {
   const int ra = classOf(a), rb = classOf(b);
-  if (ra != rb) fixedClass_[static_cast<std::size_t>(std::max(ra, rb))] = std::min(ra, rb);
+  if (ra == rb) return;
+  // N(ra) - N(rb) from N(a) - N(b) and each arc's difference to its root.
+  const long long rootDifference = integer - heldDifferenceToClass(a) + heldDifferenceToClass(b);
+  if (ra > rb) {
+    fixedClass_[static_cast<std::size_t>(ra)] = rb;
+    offsetToParent_[static_cast<std::size_t>(ra)] = rootDifference;
+  } else {
+    fixedClass_[static_cast<std::size_t>(rb)] = ra;
+    offsetToParent_[static_cast<std::size_t>(rb)] = -rootDifference;
+  }
 }
 
 FactorResidual WindowSmoother::evaluate(const FactorRecord& record) const {

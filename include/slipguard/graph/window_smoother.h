@@ -132,6 +132,14 @@ class WindowSmoother {
   const AmbiguityArcs& arcs() const { return arcs_; }
   std::pair<GpsTime, GpsTime> arcSpan(int arc) const { return arcSpan_.at(static_cast<std::size_t>(arc)); }
   int fixedClassOf(int arc) const { return classOf(arc); }
+  /// The integer N(arc) - N(its class's lowest arc) that the holds joining them add up to: the
+  /// DD integer of the two arcs as they were held, whether or not both are still in the window
+  /// (the values of an arc that left it are as marginalised, while the SD ambiguities' common
+  /// shift, which no DD sees, goes on moving in the window: value differences across that time
+  /// are no DD).
+  long long heldDifferenceToClass(int arc) const;
+  /// The arc still has its parameter in the window.
+  bool inWindow(int arc) const { return activeArcs_.count(arc) > 0; }
   /// Test access: the current problem.
   ceres::Problem& problem() { return *problem_; }
 
@@ -141,6 +149,7 @@ class WindowSmoother {
   struct Hold {  // a DD (or a repaired slip: new arc - old arc) held at an integer
     int arc, refArc;
     ceres::ResidualBlockId block;
+    double integer;  // value(arc) - value(refArc)
   };
   struct PendingSlip {  // an arc that may continue an earlier one of its carrier
     int arc, previous;
@@ -168,7 +177,8 @@ class WindowSmoother {
   EpochSolution solutionOf(const Slot& slot, bool current) const;
   void marginalizeOldest();
   int classOf(int arc) const;
-  void join(int a, int b);
+  /// Joins the classes of a and b, held at N(a) - N(b) = integer.
+  void join(int a, int b, long long integer);
   FactorResidual evaluate(const FactorRecord& record) const;
 
   WindowOptions options_;
@@ -177,6 +187,7 @@ class WindowSmoother {
   std::set<int> activeArcs_;  // arcs with a parameter block in the window (ascending: a fixed order)
   std::vector<std::pair<GpsTime, GpsTime>> arcSpan_;
   std::vector<int> fixedClass_;  // union-find over arcs: arcs whose differences are held at integers
+  std::vector<long long> offsetToParent_;  // per arc: N(arc) - N(fixedClass_[arc]), from the holds
   GnssRobustLosses losses_;  // before the problem: it does not own them
   ceres::EigenQuaternionManifold quaternionManifold_;  // every attitude block's; outlives the problem
   std::unique_ptr<ceres::Problem> problem_;
