@@ -145,7 +145,8 @@ def main():
     ax.grid(alpha=0.3)
 
     ax = axes[3]
-    amb = [r for r in read_csv(os.path.join(a.outdir, "ambiguities.csv")) if r["arc"] != r["ref_arc"]]
+    amb = [r for r in read_csv(os.path.join(a.outdir, "ambiguities.csv"))
+           if r["arc"] != r["ref_arc"] and r["float_dd_cycles"] != ""]  # (GLONASS: no DD in cycles)
     x = np.arange(len(amb))
     fl = np.array([float(r["float_dd_cycles"]) for r in amb])
     sg = np.array([float(r["sigma_cycles"]) for r in amb])

@@ -121,13 +121,19 @@ SlipScore scoreSlips(const std::vector<SlipDecision>& decisions, const std::vect
   auto matches = [&](const SlipDecision& d, const SlipTruth& s) {
     return d.sat == s.sat && d.signal == s.signal && std::abs(d.time - s.time) <= timeTolerance;
   };
-  // The common integer of each re-acquired group (system, signal, time) whose repair set one.
-  std::map<std::tuple<char, std::string, std::int64_t>, long> commonShift;
+  // The common integer of each re-acquired group (system, signal, time) whose repair set one:
+  // the repaired-minus-true cycles most of the group's common_shift repairs agree on (any one
+  // integer is right in DD, but only one: a repair that differs from the others is wrong in DD).
+  std::map<std::tuple<char, std::string, std::int64_t>, std::map<long, int>> votes;
   auto groupOf = [](const SlipTruth& s) { return std::make_tuple(s.sat.at(0), s.signal, std::llround(s.time.toSeconds())); };
   for (const auto& s : truth)
     for (const auto& d : decisions)
       if (s.kind != "injected" && d.note == "common_shift" && d.repairedCycles && matches(d, s))
-        commonShift[groupOf(s)] = *d.repairedCycles - s.cycles;
+        ++votes[groupOf(s)][*d.repairedCycles - s.cycles];
+  std::map<std::tuple<char, std::string, std::int64_t>, long> commonShift;
+  for (const auto& [group, count] : votes)
+    commonShift[group] =
+        std::max_element(count.begin(), count.end(), [](const auto& a, const auto& b) { return a.second < b.second; })->first;
   SlipScore score;
   for (const auto& s : truth) {
     bool detected = false, exact = false;
@@ -156,10 +162,14 @@ SlipScore scoreSlips(const std::vector<SlipDecision>& decisions, const std::vect
     size.repairedExact += exact;
   }
   score.missed = score.injected - score.detected;
+  // Every alarm where nothing slipped is a false one, whatever became of it: rejected (the
+  // re-solve cleared it, at the cost of a split and a jump test), a new arc (an ambiguity lost
+  // for nothing) or repaired by a non-zero integer (a slip put into clean data).
   for (const auto& d : decisions) {
-    if (d.status == "rejected") continue;
     const bool known = std::any_of(truth.begin(), truth.end(), [&](const SlipTruth& s) { return matches(d, s); });
-    score.falseAlarms += !known;
+    if (known) continue;
+    ++score.falseAlarms;
+    (d.status == "rejected" ? score.falseRejected : d.status == "new_arc" ? score.falseNewArcs : score.falseRepairs)++;
   }
   return score;
 }

@@ -81,7 +81,10 @@ struct SlipScore {
   std::size_t injected = 0;       // truth slips of kind "injected"
   std::size_t detected = 0;       // injected slips with a kept decision (status != rejected)
   std::size_t repairedExact = 0;  // ... repaired with exactly the true number of cycles
-  std::size_t falseAlarms = 0;    // kept decisions matching no truth slip (injected or reacquisition)
+  std::size_t falseAlarms = 0;    // decisions matching no truth slip (injected or reacquisition), any status
+  std::size_t falseRejected = 0;  // ... of them rejected (cleared on the re-solve)
+  std::size_t falseNewArcs = 0;   // ... left as new arcs (wrong new arcs)
+  std::size_t falseRepairs = 0;   // ... repaired by a non-zero integer where nothing slipped
   std::size_t missed = 0;         // injected - detected
   SlipSizeScore bySize[4];        // injected slips by kSlipSizeClasses
   ReacquisitionScore byOutage[6]; // reacquisitions with a known outage, by kOutageClasses
@@ -96,7 +99,8 @@ std::vector<SlipTruth> slipsOnObservedCarriers(const std::vector<SlipTruth>& tru
 /// Exact: repaired with the true number of cycles; for the re-acquisitions of a system and
 /// signal whose repair set a common shift (a decision with note common_shift: every carrier of
 /// the group was lost at once, so only DDs were observable), up to that group's common integer:
-/// the pivot's repaired minus true cycles.
+/// the repaired minus true cycles that most of the group's common_shift repairs share (scored
+/// against the truth: a member that differs from the others is not exact).
 /// Reacquisitions are sorted by outage length where `outageOf` gives it (slips_truth.csv does
 /// not carry it: evaluate derives it from the rover's observation file).
 SlipScore scoreSlips(const std::vector<SlipDecision>& decisions, const std::vector<SlipTruth>& truth,
