@@ -180,3 +180,35 @@ TEST(SolutionScoring, ReadsSlipsCsvAndRejectsBadStatus) {
                   "100.0,G05,L1C,robust,25.0,9.0,2.96,,repaired\n");
   EXPECT_THROW(io::readSlipsCsv(dir + "/bad.csv"), Error);
 }
+
+// Every alarm where nothing slipped is a false one, whatever became of it, counted by status.
+TEST(SolutionScoring, FalseAlarmsCountRejectedAndNewArcsApart) {
+  const std::vector<io::SlipTruth> truth = {{GpsTime(10, 0), "G05", "L1C", 3, 0, "injected"}};
+  std::vector<io::SlipDecision> d(4);
+  d[0] = {GpsTime(10, 0), "G05", "L1C", "robust", "repaired", 9, 3, 3.1, 3L, ""};  // the slip
+  d[1] = {GpsTime(10, 0), "G05", "L2W", "gf", "rejected", 9, 3, 0.02, {}, ""};      // its other band: cleared
+  d[2] = {GpsTime(30, 0), "G07", "L1C", "robust", "new_arc", 9, 3, 0.4, {}, ""};    // an arc broken for nothing
+  d[3] = {GpsTime(40, 0), "G09", "L1C", "robust", "repaired", 9, 3, 1.0, 1L, ""};   // a slip put into clean data
+  const auto s = io::scoreSlips(d, truth);
+  EXPECT_EQ(s.repairedExact, 1u);
+  EXPECT_EQ(s.falseAlarms, 3u);
+  EXPECT_EQ(s.falseRejected, 1u);
+  EXPECT_EQ(s.falseNewArcs, 1u);
+  EXPECT_EQ(s.falseRepairs, 1u);
+}
+
+// A common-shift group is scored by the offset most of its repairs share: one member that
+// differs from the others is not exact, even when its own offset would make it so.
+TEST(SolutionScoring, CommonShiftIsTheOffsetMostMembersShare) {
+  const std::vector<io::SlipTruth> truth = {{GpsTime(10, 0), "G05", "L1C", 100, 1, "reacquisition"},
+                                            {GpsTime(10, 0), "G07", "L1C", -50, 1, "reacquisition"},
+                                            {GpsTime(10, 0), "G09", "L1C", 20, 1, "reacquisition"}};
+  std::vector<io::SlipDecision> d(3);
+  d[0] = {GpsTime(10, 0), "G05", "L1C", "lli", "repaired", 1, 1, 102.1, 102L, "common_shift"};  // +2
+  d[1] = {GpsTime(10, 0), "G07", "L1C", "lli", "repaired", 1, 1, -48.0, -48L, "common_shift"};  // +2
+  d[2] = {GpsTime(10, 0), "G09", "L1C", "lli", "repaired", 1, 1, 25.0, 25L, "common_shift"};    // +5: wrong in DD
+  const io::OutageLookup outage = [](const io::SlipTruth&) -> std::optional<double> { return 2.0; };
+  const auto s = io::scoreSlips(d, truth, 0.5, outage);
+  EXPECT_EQ(s.byOutage[1].reacquired, 3u);
+  EXPECT_EQ(s.byOutage[1].repairedExact, 2u);
+}
