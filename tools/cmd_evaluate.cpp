@@ -69,8 +69,6 @@ std::vector<gnss::ObservationEpoch> readEpochs(const std::string& path) {
 // the base's (--base-ecef), gnss/known_position_dd_truth.h.
 io::AmbiguityScore scoreFromKnownPositions(const EvaluateOptions& o, const std::vector<io::AmbiguityArcRow>& rows,
                                            const std::vector<io::SlipDecision>& decisions) {
-  if (o.truthLlh.empty() && o.truthEcef.empty())
-    throw Error("evaluate: --ambiguities-truth-from needs the rover's known point (--truth-ecef or --truth-llh)");
   const Eigen::Vector3d rover =
       !o.truthEcef.empty() ? Eigen::Vector3d(o.truthEcef[0], o.truthEcef[1], o.truthEcef[2])
                            : geodeticToEcef({o.truthLlh[0] * constants::kDegToRad, o.truthLlh[1] * constants::kDegToRad,
@@ -84,6 +82,11 @@ io::AmbiguityScore scoreFromKnownPositions(const EvaluateOptions& o, const std::
 }
 
 void runEvaluate(const EvaluateOptions& o) {
+  // Usage errors before any file is read.
+  if (!o.ambiguities.empty() && o.ambiguitiesTruth.empty() && o.truthFrom.empty())
+    throw Error("evaluate: --ambiguities needs --ambiguities-truth FILE or --ambiguities-truth-from ROVER BASE NAV...");
+  if (!o.truthFrom.empty() && o.truthLlh.empty() && o.truthEcef.empty())
+    throw Error("evaluate: --ambiguities-truth-from needs the rover's known point (--truth-ecef or --truth-llh)");
   std::vector<io::TruthRecord> truthStorage;
   const TruthLookup truthAt = makeTruthLookup(o, truthStorage);  // first: a missing truth is a usage error
   const std::vector<io::PosRecord> records = io::readPosFile(o.solution);
@@ -121,10 +124,8 @@ void runEvaluate(const EvaluateOptions& o) {
     if (!o.ambiguitiesTruth.empty()) {
       const io::AmbiguityTruthTable table(io::readAmbiguitiesTruthCsv(o.ambiguitiesTruth));
       integers = io::scoreFixedDds(rows, io::simulatedDdTruth(table, io::commonShifts(decisions, table, rows)));
-    } else if (!o.truthFrom.empty()) {
-      integers = scoreFromKnownPositions(o, rows, decisions);
     } else {
-      throw Error("evaluate: --ambiguities needs --ambiguities-truth FILE or --ambiguities-truth-from ROVER BASE NAV...");
+      integers = scoreFromKnownPositions(o, rows, decisions);
     }
   }
 
