@@ -44,7 +44,8 @@ run() {
   dir=$(dirname "$pos")
   local slips=()
   [ -f "$dir/slips.csv" ] && slips=(--slips "$dir/slips.csv" --slips-truth "$SIM/slips_truth.csv"
-    --observed "$dir/ambiguities.csv" --rover "$SIM/rover.obs")
+    --observed "$dir/ambiguities.csv" --rover "$SIM/rover.obs"
+    --ambiguities "$dir/ambiguities.csv" --ambiguities-truth "$SIM/ambiguities_truth.csv")
   printf '%s\t%s\t%s\n' "$label" "$(awk -v a="$t0" -v b="$t1" 'BEGIN { print b - a }')" \
     "$("$BIN" evaluate --solution "$pos" --truth "$SIM/truth.csv" "${slips[@]}")" >> "$RUNS"
 }

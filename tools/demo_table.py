@@ -32,8 +32,16 @@ def slips(s):
         return "-"
     reacquired = sum(c["reacquired"] for c in s.get("by_outage", {}).values())
     exact = sum(c["repaired_exact"] for c in s.get("by_outage", {}).values())
-    return (f"{s['detected']} / {s['repaired_exact']} / {s['injected']}, {s['false_alarms']} false; "
-            f"re-acq. {exact} / {reacquired}")
+    by_status = s.get("false_alarms_by_status", {})
+    false = f"{s['false_alarms']} false"
+    if by_status:  # every alarm that was no slip; the new arcs among them cost an ambiguity
+        false += f" ({by_status['rejected']} rejected, {by_status['new_arc']} new arcs)"
+    integers = ""
+    if "ambiguities" in s:  # the fixed DDs against the simulator's true integers
+        a = s["ambiguities"]
+        integers = f"; fixed DDs {a['right']} / {a['fixed_dd']} right"
+    return (f"{s['detected']} / {s['repaired_exact']} / {s['injected']}, {false}; "
+            f"re-acq. {exact} / {reacquired}{integers}")
 
 
 def main():
