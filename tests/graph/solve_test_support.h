@@ -105,10 +105,12 @@ inline io::SlipScore slipScoreOf(const io::SolveConfig& config, const std::strin
   return io::scoreSlips(io::readSlipsCsv(config.outputDir + "/slips.csv"), truth, 0.5, outageOf);
 }
 
-/// "detected d of n, repaired exactly r, false alarms f" for a test's log.
+/// "detected d of n, repaired exactly r, false alarms f (by status)" for a test's log.
 inline std::string describe(const io::SlipScore& s) {
   return "detected " + std::to_string(s.detected) + " of " + std::to_string(s.injected) + ", repaired exactly " +
-         std::to_string(s.repairedExact) + ", false alarms " + std::to_string(s.falseAlarms);
+         std::to_string(s.repairedExact) + ", false alarms " + std::to_string(s.falseAlarms) + " (" +
+         std::to_string(s.falseRejected) + " rejected, " + std::to_string(s.falseNewArcs) + " new arcs, " +
+         std::to_string(s.falseRepairs) + " repaired)";
 }
 
 }  // namespace slipguard::test
