@@ -2,7 +2,8 @@
 // `slipguard simulate`: runs a scenario and writes its outputs into a folder —
 // imu.csv, imu_bias_truth.csv (each IMU's bias left after calibration, with any fault step),
 // cluster.yaml, calib_imuN.yaml (error model on), truth.csv, scenario.yaml (the text it ran), and
-// with GNSS on: rover.obs, base.obs, brdc.nav (the navigation file used) and slips_truth.csv.
+// with GNSS on: rover.obs, base.obs, brdc.nav (the navigation file used), slips_truth.csv and
+// ambiguities_truth.csv (every carrier's true integer, output_files.h).
 #include "slipguard/io/progress.h"
 #include "slipguard/sim/scenario.h"
 #include "slipguard/sim/trajectory.h"
