@@ -56,7 +56,8 @@ class KnownPositionCarrierTruth {
 
 /// The DD truth of ambiguities.csv's fixed DDs from known positions: each DD over the epochs its
 /// arc and reference share, up to the first slip decision after either arc's start (an arc's
-/// integer is the one at its start; slips.csv's repairs shift what follows).
+/// integer is the one at its start; slips.csv's repairs shift what follows). It refers to
+/// `truth`, which must outlive it.
 io::DdTruth knownPositionDdTruth(const KnownPositionCarrierTruth& truth, const std::vector<io::SlipDecision>& decisions,
                                  double maxFraction = 0.1);
 

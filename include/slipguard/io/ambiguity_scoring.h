@@ -92,7 +92,8 @@ struct CommonShift {
 std::vector<CommonShift> commonShifts(const std::vector<SlipDecision>& decisions, const AmbiguityTruthTable& truth,
                                       const std::vector<AmbiguityArcRow>& rows);
 
-/// The DD truth of a simulation: T(arc) - T(ref) as the header above defines it.
+/// The DD truth of a simulation: T(arc) - T(ref) as the header above defines it (it refers to
+/// `truth`, which must outlive it).
 DdTruth simulatedDdTruth(const AmbiguityTruthTable& truth, std::vector<CommonShift> shifts);
 
 }  // namespace slipguard::io
