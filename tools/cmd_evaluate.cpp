@@ -168,7 +168,10 @@ void runEvaluate(const EvaluateOptions& o) {
                   i ? ", " : "", w.arc.arc, w.arc.sat.c_str(), w.arc.signal.c_str(), w.arc.first.toString(3).c_str(),
                   w.ref.arc, w.ref.sat.c_str(), w.fixed, w.truth, w.fixed - w.truth);
     }
-    std::printf("]}");
+    std::printf("]");
+    if (g.normalizedFloatErrors > 0)
+      std::printf(", \"float_error_normalized_rms\": %.3f, \"float_errors\": %zu", g.normalizedFloatErrorRms, g.normalizedFloatErrors);
+    std::printf("}");
   }
   std::printf("}\n");
 }

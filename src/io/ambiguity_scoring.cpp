@@ -46,6 +46,7 @@ std::vector<AmbiguityArcRow> readAmbiguitiesCsv(const std::string& path) {
   const std::size_t arc = csv.column("arc"), sat = csv.column("sat"), signal = csv.column("signal"),
                     baseSignal = csv.column("base_signal"), first = csv.column("first_gpst"),
                     last = csv.column("last_gpst"), ref = csv.column("ref_arc"), fixed = csv.column("fixed_dd_cycles");
+  const auto floatCol = csv.findColumn("float_dd_cycles"), sigmaCol = csv.findColumn("sigma_cycles");
   std::vector<AmbiguityArcRow> rows;
   std::vector<std::string> f;
   while (csv.next(f)) {
@@ -58,6 +59,10 @@ std::vector<AmbiguityArcRow> readAmbiguitiesCsv(const std::string& path) {
     r.first = csv.time(f, first);
     r.last = csv.time(f, last);
     if (!f[fixed].empty()) r.fixedDd = integerField(csv, f, fixed);
+    if (floatCol && sigmaCol && !f[*floatCol].empty() && !f[*sigmaCol].empty()) {
+      r.floatDd = csv.number(f, *floatCol);
+      r.sigma = csv.number(f, *sigmaCol);
+    }
     if (r.arc != static_cast<int>(rows.size()))
       throw Error("arc ids must count up from 0 in row order, got " + f[arc], path, csv.lineNumber());
     rows.push_back(r);
@@ -70,11 +75,17 @@ std::vector<AmbiguityArcRow> readAmbiguitiesCsv(const std::string& path) {
 
 AmbiguityScore scoreFixedDds(const std::vector<AmbiguityArcRow>& rows, const DdTruth& truth) {
   AmbiguityScore s;
+  double sumSquares = 0;
   for (const auto& r : rows) {
     if (!r.fixedDd || r.refArc == r.arc) continue;
     ++s.fixedDd;
     const AmbiguityArcRow& ref = rows[static_cast<std::size_t>(r.refArc)];
     const std::optional<long> t = truth(r, ref);
+    if (t && r.floatDd && r.sigma && *r.sigma > 0) {
+      const double z = (*r.floatDd - static_cast<double>(*t)) / *r.sigma;
+      sumSquares += z * z;
+      ++s.normalizedFloatErrors;
+    }
     if (!t) {
       ++s.unknown;
     } else if (*t == *r.fixedDd) {
@@ -84,6 +95,7 @@ AmbiguityScore scoreFixedDds(const std::vector<AmbiguityArcRow>& rows, const DdT
       s.wrongDds.push_back({r, ref, *r.fixedDd, *t});
     }
   }
+  if (s.normalizedFloatErrors > 0) s.normalizedFloatErrorRms = std::sqrt(sumSquares / static_cast<double>(s.normalizedFloatErrors));
   return s;
 }
 

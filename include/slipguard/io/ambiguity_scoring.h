@@ -19,6 +19,7 @@
 
 #include <cstddef>
 #include <functional>
+#include <limits>
 #include <map>
 #include <optional>
 #include <string>
@@ -43,6 +44,7 @@ struct AmbiguityArcRow {
   std::string sat, signal, baseSignal;
   GpsTime first, last;
   std::optional<long> fixedDd;  // empty: float (or GLONASS)
+  std::optional<double> floatDd, sigma;  // the float DD and its sigma, cycles (where written)
 };
 /// Reads ambiguities.csv (`arc,sat,signal,base_signal,first_gpst,last_gpst,...,ref_arc,...,fixed_dd_cycles`).
 std::vector<AmbiguityArcRow> readAmbiguitiesCsv(const std::string& path);
@@ -59,6 +61,10 @@ struct AmbiguityScore {
   std::size_t fixedDd = 0;  // rows with a fixed DD against another arc
   std::size_t right = 0, wrong = 0, unknown = 0;
   std::vector<WrongDd> wrongDds;
+  // The fixed DDs' float minus true integer in their own sigmas (a calibrated covariance: RMS 1),
+  // over those with a known truth and a float and sigma written; NaN where there is none.
+  double normalizedFloatErrorRms = std::numeric_limits<double>::quiet_NaN();
+  std::size_t normalizedFloatErrors = 0;
 };
 
 /// Scores every fixed DD of `rows` (rows whose ref_arc is the arc itself are the references).
