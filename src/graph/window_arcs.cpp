@@ -190,7 +190,9 @@ void WindowSmoother::decidePendingSlips(const Linearization& lin) {
     slip.decision.jumpSigmaCycles = sigma;
     slip.decision.note = note;
     if (!integer) return;
+    if (options_.repairHook) options_.repairHook(p.arc, p.previous, *integer);
     addHold(p.arc, p.previous, *integer);
+    holds_.back().slip = p.slip;
     join(p.arc, p.previous, static_cast<long long>(*integer));
     slip.decision.repairedCycles = static_cast<long long>(*integer);
     slip.decision.status = *integer == 0.0 ? "rejected" : "repaired";  // 0: no slip, the arc goes on
@@ -355,7 +357,7 @@ ceres::ResidualBlockId WindowSmoother::addHold(int arc, int refArc, double integ
   const double sigma = options_.smoother.problem.holdSigma;
   const ceres::ResidualBlockId block = problem_->AddResidualBlock(
       factors::DdAmbiguityHoldFactor::Create(integer, sigma), nullptr, &arcs_[arc].value, &arcs_[refArc].value);
-  holds_.push_back(Hold{arc, refArc, block, integer});
+  holds_.push_back(Hold{arc, refArc, block, integer, std::nullopt});
   return block;
 }
 

@@ -341,6 +341,7 @@ SolveRunReport runWindowSolve(const io::SolveConfig& config, WarningLog& warning
                          .add("arcs", st.arcs)
                          .add("holds", st.holds)
                          .add("holds_taken_back", st.holdsTakenBack)
+                         .add("holds_released", st.holdsReleased)
                          .add("fixing_attempts", st.fixingAttempts)
                          .add("fixing_validated", st.fixingValidated)
                          .add("solves", st.solves)

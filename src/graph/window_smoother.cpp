@@ -4,12 +4,15 @@
 #include "slipguard/core/earth.h"
 #include "slipguard/core/error.h"
 #include "slipguard/core/rotations.h"
+#include "slipguard/core/statistics.h"
 #include "settled_callback.h"
 #include "window_smoother_parts.h"
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <map>
+#include <numeric>
 #include <set>
 
 namespace slipguard::graph {
@@ -74,6 +77,7 @@ EpochSolution WindowSmoother::add(const SessionEpoch& epoch) {
     if (!(options_.fixAmbiguities && resolveAmbiguities(lin)) && repaired) solve();
     if (holds_.size() != holdsBefore) haveCovariance = linearize(lin);
   }
+  if (recheckHolds()) haveCovariance = linearize(lin);
   EpochSolution out = solutionOf(head, haveCovariance);
   ++stats_.epochs;
   return out;
@@ -448,6 +452,7 @@ long long WindowSmoother::heldDifferenceToClass(int arc) const {
 }
 
 void WindowSmoother::join(int a, int b, long long integer) {
+  joins_.push_back(Join{a, b, integer});
   const int ra = classOf(a), rb = classOf(b);
   if (ra == rb) return;
   // N(ra) - N(rb) from N(a) - N(b) and each arc's difference to its root.
@@ -459,6 +464,58 @@ void WindowSmoother::join(int a, int b, long long integer) {
     fixedClass_[static_cast<std::size_t>(rb)] = ra;
     offsetToParent_[static_cast<std::size_t>(rb)] = -rootDifference;
   }
+}
+
+void WindowSmoother::rebuildClasses() {
+  std::iota(fixedClass_.begin(), fixedClass_.end(), 0);
+  std::fill(offsetToParent_.begin(), offsetToParent_.end(), 0);
+  std::vector<Join> joins;
+  joins.swap(joins_);
+  for (const Join& j : joins)
+    if (j.released) joins_.push_back(j);
+    else join(j.a, j.b, j.integer);
+}
+
+bool WindowSmoother::recheckHolds() {
+  if (holds_.empty()) return false;
+  // Each held arc's carrier factors against its own class, over the window: one evaluation each.
+  std::map<int, std::pair<double, int>> byArc;  // held arc -> (sum of u^2, count)
+  for (const auto& hold : holds_) byArc.emplace(hold.arc, std::make_pair(0.0, 0));
+  for (const auto& slot : window_)
+    for (const auto& f : slot->factors) {
+      if (f.kind != FactorKind::Carrier || classOf(f.arc) != classOf(f.refArc)) continue;
+      const auto a = byArc.find(f.arc), b = byArc.find(f.refArc);
+      if (a == byArc.end() && b == byArc.end()) continue;
+      const double u = evaluate(f).normalized;
+      for (const auto& it : {a, b})
+        if (it != byArc.end()) it->second.first += u * u, ++it->second.second;
+    }
+  std::vector<std::size_t> failing;
+  for (std::size_t h = 0; h < holds_.size(); ++h) {
+    const auto& [sum, n] = byArc.at(holds_[h].arc);
+    if (n > 0 && sum > chiSquareUpperQuantile(n, options_.holdRecheckFalseAlarm)) failing.push_back(h);
+  }
+  if (failing.empty()) return false;
+  for (auto it = failing.rbegin(); it != failing.rend(); ++it) {
+    const Hold& hold = holds_[*it];
+    problem_->RemoveResidualBlock(hold.block);
+    for (auto j = joins_.rbegin(); j != joins_.rend(); ++j)
+      if (!j->released && j->a == hold.arc && j->b == hold.refArc) {
+        j->released = true;
+        break;
+      }
+    if (hold.slip) {  // a repair taken back: the new arc stands on its own
+      SlipDecisionRecord& d = slips_[*hold.slip].decision;
+      d.status = "new_arc";
+      d.repairedCycles.reset();
+      d.note = "released";
+    }
+    holds_.erase(holds_.begin() + static_cast<std::ptrdiff_t>(*it));
+    ++stats_.holdsReleased;
+  }
+  rebuildClasses();
+  solve();
+  return true;
 }
 
 FactorResidual WindowSmoother::evaluate(const FactorRecord& record) const {

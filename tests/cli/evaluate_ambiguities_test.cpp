@@ -96,6 +96,7 @@ TEST(EvaluateAmbiguities, RealStaticDataFromKnownPositions) {
   struct Data {
     std::string name, yaml, files, points;
     IntegerCounts batch, window;
+    double batchFloatErrorRms;  // the fixed DDs' float - true integer in their sigmas (1 if calibrated)
   };
   const std::vector<Data> sets = {
       {"nagoya",
@@ -104,7 +105,8 @@ TEST(EvaluateAmbiguities, RealStaticDataFromKnownPositions) {
        nagoya + "/rover.obs " + nagoya + "/base.obs " + nagoya + "/base.nav",
        "--truth-llh 35.13469901 136.97757549 104.8626 --base-ecef -3817681.1213 3562839.4311 3650159.1593",
        {52, 52, 0, 0},
-       {53, 53, 0, 0}},
+       {53, 53, 0, 0},
+       2.762},
       {"geonet",
        "rover: " + geonet + "/07590920.05o\nbase: " + geonet + "/30400920.05o\nnav: [" + geonet +
            "/07590920.05n]\nbase_position_ecef: [-3978242.4348, 3382841.1715, 3649902.7667]\nsystems: [G]\n"
@@ -112,7 +114,8 @@ TEST(EvaluateAmbiguities, RealStaticDataFromKnownPositions) {
        geonet + "/07590920.05o " + geonet + "/30400920.05o " + geonet + "/07590920.05n",
        "--truth-ecef -3976219.6636 3382372.5411 3652513.0541 --base-ecef -3978242.4348 3382841.1715 3649902.7667",
        {16, 12, 0, 4},
-       {21, 12, 0, 9}},
+       {21, 12, 0, 9},
+       0.684},
       {"cssrlib",
        "rover: " + cssrlib + "/SEPT078M1.21O\nbase: " + cssrlib + "/3034078M1.21O\nnav: [" + cssrlib +
            "/SEPT078M.21P]\nbase_position_ecef: [-3959400.631, 3385704.533, 3667523.111]\nsystems: [G, E, C, J]\n"
@@ -120,12 +123,19 @@ TEST(EvaluateAmbiguities, RealStaticDataFromKnownPositions) {
        cssrlib + "/SEPT078M1.21O " + cssrlib + "/3034078M1.21O " + cssrlib + "/SEPT078M.21P",
        "--truth-ecef -3962108.673 3381309.574 3668678.638 --base-ecef -3959400.631 3385704.533 3667523.111",
        {65, 59, 0, 6},
-       {78, 33, 0, 45}}};
+       {78, 33, 0, 45},
+       2.241}};
   for (const Data& d : sets) {
     for (const std::string mode : {"batch", "window"}) {
       const std::string out = solve(dir, d.name, d.yaml, mode);
-      const IntegerCounts c = countsOf(evaluate("--solution " + out + "/solution.pos " + d.points + " --ambiguities " + out +
-                                                "/ambiguities.csv --ambiguities-truth-from " + d.files));
+      const std::string json = evaluate("--solution " + out + "/solution.pos " + d.points + " --ambiguities " + out +
+                                        "/ambiguities.csv --ambiguities-truth-from " + d.files);
+      const IntegerCounts c = countsOf(json);
+      // The batch's covariance is too optimistic on the real data (multipath correlated over
+      // minutes; the integrity issue's first item, not done): measured 2.76 nagoya, 2.24 cssrlib.
+      if (mode == std::string("batch")) {
+        EXPECT_NEAR(jsonNumber(json, "float_error_normalized_rms"), d.batchFloatErrorRms, 0.05) << d.name;
+      }
       const IntegerCounts& e = mode == "batch" ? d.batch : d.window;
       EXPECT_EQ(c.fixed, e.fixed) << d.name << " " << mode;
       EXPECT_EQ(c.right, e.right) << d.name << " " << mode;

@@ -2,14 +2,18 @@
 // injected slips on the carriers the solve observes, most without LLI): the batch, deciding its
 // slip repairs and checking their cost per decision block (slip_stage.h), repairs at least as
 // many of them exactly as the window, and at least 95 %, with the IMU cluster and GNSS-only.
-// Measured: batch 36 / 36 with the cluster and GNSS-only, window 36 / 36; every epoch fixed.
+// Measured: batch 36 / 36 with the cluster and GNSS-only, window 36 / 36; every epoch fixed;
+// every fixed DD the true integer (batch 54 / 138, window 274); the batch's float DDs 1.15 / 1.01
+// of their sigmas (RMS) from the true integers: the simulation's errors are what the model says.
 #include "slipguard/sim/scenario.h"
 #include "slipguard/sim/simulator.h"
+#include "slipguard/io/ambiguity_scoring.h"
 #include "solve_test_support.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <map>
 #include <iostream>
 
 namespace slipguard::test {
@@ -22,9 +26,21 @@ TEST(SolveSlipBlocks, TwoHertzTunnelDriveBatchRepairsAtLeastAsManyAsTheWindow) {
                              "/brdc.nav]\nsystems: [G, E, C]\n";
   const std::string imu = "imu: " + sim + "/imu.csv\ncluster: " + sim + "/cluster.yaml\n";
   const auto truth = io::readTruthCsv(sim + "/truth.csv");
+  const io::AmbiguityTruthTable integers(io::readAmbiguitiesTruthCsv(sim + "/ambiguities_truth.csv"));
+  std::map<std::string, double> floatErrorRms;
   auto run = [&](const std::string& name, const std::string& yaml) {
     const auto config = solveYaml(yaml, name);
     const io::SlipScore s = slipScoreOf(config, sim + "/slips_truth.csv");
+    // Integer level: every fixed DD against the simulator's integers (io/ambiguity_scoring.h).
+    const auto rows = io::readAmbiguitiesCsv(config.outputDir + "/ambiguities.csv");
+    const io::AmbiguityScore dd = io::scoreFixedDds(
+        rows, io::simulatedDdTruth(integers, io::commonShifts(io::readSlipsCsv(config.outputDir + "/slips.csv"), integers, rows)));
+    std::cout << name << ": fixed DDs " << dd.fixedDd << ", right " << dd.right << ", wrong " << dd.wrong
+              << ", float error RMS " << dd.normalizedFloatErrorRms << " sigma\n";
+    EXPECT_EQ(dd.wrong, 0u) << name;
+    EXPECT_EQ(dd.unknown, 0u) << name;
+    EXPECT_GT(dd.fixedDd, 40u) << name;
+    floatErrorRms[name] = dd.normalizedFloatErrorRms;
     const io::AccuracyScore a = scoreAgainstTruth(solutionOf(config), truth);
     std::cout << name << ": " << describe(s) << "; fix " << 100.0 * a.fixRate << " %, h rms " << 1e3 * a.horizontalRms
               << " mm\n";
@@ -42,6 +58,8 @@ TEST(SolveSlipBlocks, TwoHertzTunnelDriveBatchRepairsAtLeastAsManyAsTheWindow) {
     EXPECT_GE(s->repairedExact, static_cast<std::size_t>(std::ceil(0.95 * s->injected)));
   }
   EXPECT_EQ(batch.repairedExact, batch.injected);  // measured: 36 of 36
+  EXPECT_NEAR(floatErrorRms["batch_cluster"], 1.15, 0.1);
+  EXPECT_NEAR(floatErrorRms["batch_gnss"], 1.01, 0.1);
 }
 
 }  // namespace

@@ -19,7 +19,13 @@
 //      window is small) gives the marginal covariance of the head position and the arcs;
 //      integer resolution of the DDs not yet held (LAMBDA wide-lane first, ratio and success
 //      rate, partial), fix-and-hold: validated DDs get hold factors, kept while the arcs live;
-//      a hold that raises the cost beyond its chi-square bound is taken back;
+//      a new hold whose head carriers disagree with it beyond 4 sigma is taken back at once;
+//   5b. every hold still in the window is checked again each epoch (recheckHolds): the held arc's
+//      DD carriers against its class over the whole window, sum of squared normalised residuals
+//      against the chi-square quantile of their count at holdRecheckFalseAlarm; a failing hold
+//      (a wrong integer the head test let through, or a slip repair rounded wrongly) is released,
+//      its classes rebuilt from the other holds, and the window solved again, before its arcs
+//      leave the window and the hold would go into the marginalisation prior for good;
 //   6. the head solution: fixed where held DDs of more than minFixedPerEpoch satellites observe it
 //      (as batch mode), float, or code only;
 //   7. states older than the window are marginalised (graph/marginalization.h: Schur complement
@@ -39,6 +45,7 @@
 #include <Eigen/Geometry>
 
 #include <deque>
+#include <functional>
 #include <map>
 #include <set>
 #include <memory>
@@ -75,6 +82,10 @@ struct WindowOptions {
   // density (rad^2/s: 0.45 rad over 2 s, a turn the vehicle may make) tie the states instead.
   double imuGapAttitudeQ = 0.1;
   ins::ImuBias initialBias = ins::ImuBias::Zero();
+  double holdRecheckFalseAlarm = 1e-6;  // per hold and epoch (a correct hold released costs fixed epochs)
+  // Test hook: may change the integer of a slip repair before it is held (a test forces a wrong
+  // one to show the re-check releases it).
+  std::function<void(int arc, int previous, double& integer)> repairHook;
 };
 
 /// A break of an arc whose earlier arc was still in the window (an LLI, a pre-screen flag, a gap,
@@ -87,6 +98,7 @@ struct WindowSlip {
 
 struct WindowStatistics {
   std::size_t epochs = 0, marginalized = 0, arcs = 0, holds = 0, holdsTakenBack = 0;
+  std::size_t holdsReleased = 0;  // by the per-epoch re-check (after they were accepted)
   std::size_t solves = 0, solverIterations = 0;
   std::size_t ceresSolves = 0;
   std::size_t imuGapStates = 0;  // states tied to the one before across an IMU gap (no IMU factor)  // solves handed from Gauss-Newton to Ceres' Levenberg-Marquardt
@@ -150,6 +162,7 @@ class WindowSmoother {
     int arc, refArc;
     ceres::ResidualBlockId block;
     double integer;  // value(arc) - value(refArc)
+    std::optional<std::size_t> slip;  // a slip repair: its record in slips_
   };
   struct PendingSlip {  // an arc that may continue an earlier one of its carrier
     int arc, previous;
@@ -177,8 +190,12 @@ class WindowSmoother {
   EpochSolution solutionOf(const Slot& slot, bool current) const;
   void marginalizeOldest();
   int classOf(int arc) const;
-  /// Joins the classes of a and b, held at N(a) - N(b) = integer.
+  /// Joins the classes of a and b, held at N(a) - N(b) = integer (recorded in joins_).
   void join(int a, int b, long long integer);
+  /// The classes again from the joins not released.
+  void rebuildClasses();
+  /// Step 5b; returns whether it released a hold (and solved again).
+  bool recheckHolds();
   FactorResidual evaluate(const FactorRecord& record) const;
 
   WindowOptions options_;
@@ -195,6 +212,12 @@ class WindowSmoother {
   std::vector<EpochSolution> lagged_;
   std::vector<WindowSlip> slips_;
   std::vector<Hold> holds_;
+  struct Join {
+    int a, b;
+    long long integer;
+    bool released = false;
+  };
+  std::vector<Join> joins_;  // every join made, in order (classes are rebuilt from them)
   std::vector<PendingSlip> pending_;
   WindowStatistics stats_;
   int nextIndex_ = 0;
