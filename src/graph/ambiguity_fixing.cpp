@@ -1,6 +1,7 @@
 #include "slipguard/graph/ambiguity_fixing.h"
 
 #include "slipguard/core/error.h"
+#include "slipguard/core/statistics.h"
 #include "slipguard/graph/sparse_covariance.h"
 #include "slipguard/graph/time_blocks.h"
 
@@ -53,7 +54,8 @@ std::vector<std::pair<int, int>> wideLanePairs(const std::vector<DdAmbiguity>& d
 
 
 AmbiguityFixing resolveBatchAmbiguities(SessionProblem& problem, const gnss::AmbiguityResolutionOptions& options,
-                                        std::size_t maxPerDecision) {
+                                        std::size_t maxPerDecision, const FixModelTest& modelTest) {
+  const double zLimit = twoSidedNormalQuantile(modelTest.falseAlarm);
   const auto start = std::chrono::steady_clock::now();
   AmbiguityFixing out;
   const AmbiguityArcs& arcs = problem.arcs();
@@ -137,6 +139,29 @@ AmbiguityFixing resolveBatchAmbiguities(SessionProblem& problem, const gnss::Amb
     }
     out.wideLanesFixed += r.wideLanesFixed;
     if (!r.final.reason.empty()) reasons.insert(r.final.reason);
+    if (r.final.fixed) {
+      // The float-vs-integer test (FixModelTest): what fails it is not fixed.
+      gnss::AmbiguityResolution kept = r.final;
+      kept.fixedIndices.clear();
+      std::vector<double> integers;
+      for (std::size_t j = 0; j < r.final.fixedIndices.size(); ++j) {
+        const Eigen::Index ix = r.final.fixedIndices[j];
+        const double z = r.final.integers(static_cast<Eigen::Index>(j));
+        const double scale = std::sqrt(Q(ix, ix) + modelTest.sigmaFloor * modelTest.sigmaFloor);
+        if (std::abs(a(ix) - z) > zLimit * scale) {
+          ++out.failingModelTest;
+          continue;
+        }
+        kept.fixedIndices.push_back(r.final.fixedIndices[j]);
+        integers.push_back(z);
+      }
+      kept.integers = Eigen::Map<const Eigen::VectorXd>(integers.data(), static_cast<Eigen::Index>(integers.size()));
+      if (kept.fixedIndices.size() < r.final.fixedIndices.size())
+        reasons.insert("fixed DDs whose float is more than " + std::to_string(zLimit).substr(0, 4) +
+                       " sigmas from the integer left float");
+      kept.fixed = !kept.fixedIndices.empty();
+      r.final = kept;
+    }
     if (r.final.fixed) {
       out.ratio = out.fixed ? std::min(out.ratio, r.final.ratio) : r.final.ratio;
       out.successRate = out.fixed ? out.successRate * r.final.successRate : r.final.successRate;

@@ -192,6 +192,8 @@ io::JsonObject solveSummary(const Session& session, const SessionProblem& proble
       .add("ratio", result.fixing.ratio)
       .add("success_rate", result.fixing.successRate)
       .add("validated", result.fixing.fixed)
+      .add("failing_float_integer_test", result.fixing.failingModelTest)
+      .add("released_by_hold_check", result.holds.released)
       .add("reason", result.fixing.reason);
   std::vector<io::JsonObject> stages;
   for (const auto& s : result.stages)

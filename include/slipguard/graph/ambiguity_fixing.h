@@ -45,6 +45,7 @@ struct AmbiguityFixing {
   std::set<int> fixedArcs;       // arcs whose DD to their reference is held (references of fixed components too)
   int wideLanesFixed = 0;
   int decisionBlocks = 0;        // LAMBDA calls (time blocks of DDs)
+  int failingModelTest = 0;      // DDs LAMBDA fixed whose float was too far from the integer (FixModelTest)
   double ratio = 0, successRate = 0;  // the smallest ratio and the product of the success rates of the blocks that fixed
   double seconds = 0;            // covariance + search time
 };
@@ -54,9 +55,25 @@ struct AmbiguityFixing {
 std::vector<std::pair<int, int>> wideLanePairs(const std::vector<DdAmbiguity>& dds, const AmbiguityArcs& arcs,
                                                const std::map<char, std::vector<char>>& bands);
 
+/// The float-vs-integer test of each fixed DD: |a - z| / sqrt(sigma^2 + sigmaFloor^2) within the
+/// two-sided normal quantile of falseAlarm, else the DD is not fixed. The ratio test compares
+/// integer candidates with each other, not with the float: a float solution biased as a whole (a
+/// short session, the position decimetres off) can validate a partial set whose floats lie ten
+/// sigmas from their integers. The floor: the covariance takes carrier noise as white, real
+/// multipath is correlated over minutes (nagoya_static: the fixed DDs' floats 2.8 of their formal
+/// sigmas RMS from the true integers), as the slip jumps' model test (arc_jumps.h). Measured with
+/// the floor: nagoya's correct fixed DDs reach 5.5 (E19 L1C, 0.26 cycles off), cssrlib_078's 3.8;
+/// the wrong ones of tests/graph/solve_blockage_test.cpp 7.5-8.4: hence 1e-9 (6.1), not 1e-6
+/// (4.9), which left two of nagoya's right integers float. Until the covariance is calibrated
+/// (the integrity issue's first item) this test catches only gross cases.
+struct FixModelTest {
+  double falseAlarm = 1e-9;
+  double sigmaFloor = 0.02;  // cycles
+};
+
 /// Resolves the DD ambiguities of the solved float problem (does not change it).
 AmbiguityFixing resolveBatchAmbiguities(SessionProblem& problem, const gnss::AmbiguityResolutionOptions& options,
-                                        std::size_t maxPerDecision = 200);
+                                        std::size_t maxPerDecision = 200, const FixModelTest& modelTest = {});
 
 /// Adds a hold factor for every fixed DD of `fixing`.
 void holdFixedAmbiguities(SessionProblem& problem, const AmbiguityFixing& fixing);
