@@ -218,8 +218,21 @@ WideLaneFirstResolution resolveWideLaneFirst(const Eigen::VectorXd& a, const Eig
   std::vector<int> free;
   for (int i = 0; i < n; ++i)
     if (dependentOf[i] < 0) free.push_back(i);
+  // The decision is right only if the wide lanes are: its success rate is P_B(wide lanes) times
+  // P_B of the conditional problem, and that product is what minSuccessRate validates (step 2
+  // alone at minSuccessRate let sets through at P_B(wl) x P_B(c) ~ 0.5 x 0.5 for 0.5 asked).
+  const double wideLaneRate = out.wideLane.successRate;
+  AmbiguityResolutionOptions conditional = options;
+  if (options.minSuccessRate > 0.0) conditional.minSuccessRate = options.minSuccessRate / wideLaneRate;
   const Eigen::MatrixXd Qfree = select(Qc, free, free);
-  AmbiguityResolution reduced = resolveChecked(select(ac, free), 0.5 * (Qfree + Qfree.transpose()), options);
+  AmbiguityResolution reduced = resolveChecked(select(ac, free), 0.5 * (Qfree + Qfree.transpose()), conditional);
+  reduced.successRate *= wideLaneRate;
+  if (!reduced.fixed) {
+    std::ostringstream s;
+    s << reduced.reason << " (conditional on " << out.wideLanesFixed << " wide lane(s) of success rate "
+      << wideLaneRate << ")";
+    reduced.reason = s.str();
+  }
   out.final = reduced;
   if (!reduced.fixed) return out;
   // Map back: fixed free ambiguities, plus N_i2 = N_i1 - w for each fixed wide lane whose i1 is fixed.

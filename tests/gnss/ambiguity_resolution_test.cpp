@@ -263,6 +263,45 @@ TEST(AmbiguityResolutionTest, WideLaneFirstFallsBackWhenNoWideLaneValidates) {
   EXPECT_FALSE(r.final.fixed);
 }
 
+/// N1 ~ sigma1^2 I and w = N1 - N2 ~ sigmaW^2 I independent: Q = [[A, A], [A, A + B]]. Given the
+/// wide lanes, N1 keeps its covariance A, so P_B(wide lanes) and P_B(conditional) are known.
+Eigen::MatrixXd independentWideLaneCovariance(int m, double sigma1, double sigmaW) {
+  const Eigen::MatrixXd A = sigma1 * sigma1 * Eigen::MatrixXd::Identity(m, m);
+  const Eigen::MatrixXd B = sigmaW * sigmaW * Eigen::MatrixXd::Identity(m, m);
+  Eigen::MatrixXd Q(2 * m, 2 * m);
+  Q << A, A, A, A + B;
+  return Q;
+}
+
+TEST(AmbiguityResolutionTest, WideLaneFirstSuccessRateIncludesTheWideLanes) {
+  // Each step alone: P_B = erf(1 / (2 sqrt(2) 0.26))^4 = 0.80; the decision is right with 0.64.
+  const int m = 4;
+  const Eigen::MatrixXd Q = independentWideLaneCovariance(m, 0.26, 0.26);
+  std::vector<std::pair<int, int>> pairs;
+  for (int i = 0; i < m; ++i) pairs.emplace_back(i, m + i);
+  Eigen::VectorXd truth(2 * m), a(2 * m);
+  truth << 3, -7, 12, 0, 1, -9, 15, 4;
+  a = truth;
+  a.head(m) += Eigen::Vector4d(0.1, -0.05, 0.08, 0.02);  // the float near the truth: ILS finds it
+  const double stepRate = std::pow(std::erf(1.0 / (2.0 * std::sqrt(2.0) * 0.26)), m);
+  AmbiguityResolutionOptions options;
+  options.ratioThreshold = 0.0;
+  options.minSuccessRate = 0.6;  // below 0.64: fixes
+  const WideLaneFirstResolution ok = resolveWideLaneFirst(a, Q, pairs, options);
+  ASSERT_TRUE(ok.final.fixed) << ok.final.reason;
+  EXPECT_NEAR(ok.wideLane.successRate, stepRate, 1e-12);
+  EXPECT_NEAR(ok.final.successRate, stepRate * stepRate, 1e-12);
+  EXPECT_EQ(ok.final.fixedIndices, range(2 * m));
+  EXPECT_EQ(ok.final.integers, truth);
+  // Between 0.64 and 0.80: each step would pass on its own, the decision must not.
+  options.minSuccessRate = 0.7;
+  const WideLaneFirstResolution refused = resolveWideLaneFirst(a, Q, pairs, options);
+  EXPECT_TRUE(refused.wideLane.fixed);
+  EXPECT_FALSE(refused.final.fixed);
+  EXPECT_NEAR(refused.final.successRate, stepRate * stepRate, 1e-12);
+  EXPECT_NE(refused.final.reason.find("wide lane(s) of success rate"), std::string::npos) << refused.final.reason;
+}
+
 TEST(AmbiguityResolutionTest, WideLaneFirstRejectsBadPairs) {
   const Eigen::MatrixXd Q = 0.01 * Eigen::MatrixXd::Identity(4, 4);
   const Eigen::Vector4d a(1, 2, 3, 4);

@@ -22,7 +22,10 @@
 // Q_c is singular along the fixed wide lanes (N_i2 = N_i1 - w exactly), so step 2 resolves the
 // reduced set "all indices except the i2 of fixed wide lanes" with resolveAmbiguities on
 // (a_c, Q_c) restricted to it, and maps each fixed i1 to N_i2 = N_i1 - w_fixed. The final
-// ratio and success rate are those of that conditional problem.
+// ratio is that of that conditional problem; the final success rate is P_B of the fixed wide
+// lanes times P_B of the conditional problem (all the integers are right only if the wide lanes
+// are), and that product is what minSuccessRate validates: step 2 runs with minSuccessRate /
+// P_B(wide lanes). tests/gnss/fixing_monte_carlo_test.cpp compares it with the observed failures.
 //
 // Errors: non-finite a or Q, size mismatch, Q not symmetric positive definite, and pair indices
 // out of range or used twice throw slipguard::Error. Too few ambiguities is not an error
@@ -61,6 +64,8 @@ AmbiguityResolution resolveAmbiguities(const Eigen::VectorXd& a, const Eigen::Ma
 /// from Q, partial fixing as above); step 2 conditions a and Q on the fixed wide lanes
 /// (a_c = a - Q_aw Q_ww^{-1}(w_float - w_fixed), Q_c = Q - Q_aw Q_ww^{-1} Q_wa) and resolves all
 /// ambiguities with resolveAmbiguities. Ambiguities not in any pair go only to step 2.
+/// final.successRate = P_B(fixed wide lanes) x P_B(conditional subset), validated against
+/// minSuccessRate as a whole.
 /// If no wide lane validates, falls back to resolveAmbiguities on (a, Q).
 struct WideLaneFirstResolution {
   AmbiguityResolution wideLane, final;  // wideLane.fixedIndices index into `pairs`
