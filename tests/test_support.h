@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <regex>
 #include <string>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -74,6 +75,17 @@ inline void expectReadmeFigure(const std::string& what, double measured, double 
 }
 
 /// RTKLIB's rnx2rtkp (Debian package rtklib) is on PATH: the tests that compare with it run.
+/// The first number after "key": in a JSON text (evaluate's output); a test failure when absent.
+inline double jsonNumber(const std::string& json, const std::string& key) {
+  const std::regex re("\"" + key + "\": ([-0-9.e+]+)");
+  std::smatch m;
+  if (!std::regex_search(json, m, re)) {
+    ADD_FAILURE() << "no '" << key << "' in " << json;
+    return -1.0;
+  }
+  return std::stod(m[1]);
+}
+
 inline bool haveRnx2rtkp() { return runCommand("command -v rnx2rtkp") == 0; }
 
 }  // namespace slipguard::test

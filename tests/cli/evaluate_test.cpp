@@ -10,17 +10,7 @@
 
 using namespace slipguard;
 
-namespace {
-double jsonNumber(const std::string& json, const std::string& key) {
-  const std::regex re("\"" + key + "\": ([-0-9.e+]+)");
-  std::smatch m;
-  if (!std::regex_search(json, m, re)) {
-    ADD_FAILURE() << "no '" << key << "' in " << json;
-    return -1.0;
-  }
-  return std::stod(m[1]);
-}
-}  // namespace
+using test::jsonNumber;
 
 TEST(EvaluateCommand, ScoresAKnownOffsetAgainstTruthCsv) {
   const std::string dir = test::scratchDir();

@@ -13,28 +13,9 @@
 namespace slipguard::test {
 namespace {
 
-struct Float {
-  io::SolveConfig config;
-  graph::Session session;
-  graph::SmootherOptions options;
-};
-
-Float simDrive(const std::string& dir, const std::string& name) {
-  const std::string scratch = testSubfolder(name);
-  writeFile(scratch + "/solve.yaml", "rover: " + dir + "/rover.obs\nbase: " + dir + "/base.obs\nnav: [" + dir +
-                                         "/brdc.nav]\nsystems: [G, E, C]\n");
-  Float f;
-  f.config = io::readSolveConfig(scratch + "/solve.yaml");
-  WarningLog warnings;
-  warnings.setSink(nullptr);
-  f.session = graph::readSession(f.config, warnings);
-  f.options = graph::smootherOptions(f.config, f.session.interval);
-  return f;
-}
-
 TEST(DecisionBlocks, AmbiguityFixingInSmallBlocksGivesTheSameIntegers) {
   SLIPGUARD_REQUIRE_SHARED(dir, "sim_drive_a");
-  Float f = simDrive(dir, "fixing");
+  BatchSetup f = simDriveABatch(dir, "fixing");
   graph::SessionProblem problem(f.session, f.options.problem);
   problem.setRobust(false);
   problem.solve();
@@ -63,7 +44,7 @@ TEST(DecisionBlocks, AmbiguityFixingInSmallBlocksGivesTheSameIntegers) {
 
 TEST(DecisionBlocks, SlipJumpsInSmallBlocksRepairTheSame) {
   SLIPGUARD_REQUIRE_SHARED(dir, "sim_drive_a");
-  Float whole = simDrive(dir, "slips_whole"), blocks = simDrive(dir, "slips_blocks");
+  BatchSetup whole = simDriveABatch(dir, "slips_whole"), blocks = simDriveABatch(dir, "slips_blocks");
   blocks.options.slips.maxJumpsPerDecision = 10;
   std::unique_ptr<graph::SessionProblem> a, b;
   const graph::SmootherResult ra = graph::runBatchSmoother(whole.session, a, whole.options);

@@ -12,30 +12,11 @@
 namespace slipguard::test {
 namespace {
 
-struct Batch {
-  io::SolveConfig config;
-  graph::Session session;
-  graph::SmootherOptions options;
-};
-
-Batch simDriveA(const std::string& dir, const std::string& name) {
-  const std::string scratch = testSubfolder(name);
-  writeFile(scratch + "/solve.yaml", "rover: " + dir + "/rover.obs\nbase: " + dir + "/base.obs\nnav: [" + dir +
-                                         "/brdc.nav]\nsystems: [G, E, C]\n");
-  Batch b;
-  b.config = io::readSolveConfig(scratch + "/solve.yaml");
-  WarningLog warnings;
-  warnings.setSink(nullptr);
-  b.session = graph::readSession(b.config, warnings);
-  b.options = graph::smootherOptions(b.config, b.session.interval);
-  return b;
-}
-
 std::string keyOf(const graph::SlipDecisionRecord& d) { return d.time.toString(1) + " " + d.sat.toString() + " " + d.signal; }
 
 TEST(SlipCostCheck, WrongIntegersForcedIntoTheRepairsAreUndoneAndTheRestKept) {
   SLIPGUARD_REQUIRE_SHARED(dir, "sim_drive_a");
-  Batch clean = simDriveA(dir, "clean"), forced = simDriveA(dir, "forced");
+  BatchSetup clean = simDriveABatch(dir, "clean"), forced = simDriveABatch(dir, "forced");
   std::unique_ptr<graph::SessionProblem> a, b;
   const graph::SmootherResult ra = graph::runBatchSmoother(clean.session, a, clean.options);
   ASSERT_TRUE(ra.slips.costCheckPassed);
@@ -83,7 +64,7 @@ TEST(SlipCostCheck, WrongIntegersForcedIntoTheRepairsAreUndoneAndTheRestKept) {
 
 TEST(HoldCheck, WrongIntegerForcedIntoTheFixedSetIsReleasedAndItsEpochsAreNotFixed) {
   SLIPGUARD_REQUIRE_SHARED(dir, "sim_drive_a");
-  Batch clean = simDriveA(dir, "clean"), forced = simDriveA(dir, "forced");
+  BatchSetup clean = simDriveABatch(dir, "clean"), forced = simDriveABatch(dir, "forced");
   std::unique_ptr<graph::SessionProblem> a, b;
   const graph::SmootherResult ra = graph::runBatchSmoother(clean.session, a, clean.options);
   ASSERT_TRUE(ra.holds.passed);

@@ -54,6 +54,27 @@ inline double summaryNumber(const std::string& summary, const std::string& key) 
   return at == std::string::npos ? -1.0 : std::stod(summary.substr(summary.find(':', at) + 1));
 }
 
+/// A session read and its batch options, for tests that run the smoother's parts themselves.
+struct BatchSetup {
+  io::SolveConfig config;
+  graph::Session session;
+  graph::SmootherOptions options;
+};
+
+/// sim_drive_a (../shared/data) GNSS-only, G+E+C, read into a scratch folder `name`.
+inline BatchSetup simDriveABatch(const std::string& dir, const std::string& name) {
+  const std::string scratch = testSubfolder(name);
+  writeFile(scratch + "/solve.yaml", "rover: " + dir + "/rover.obs\nbase: " + dir + "/base.obs\nnav: [" + dir +
+                                         "/brdc.nav]\nsystems: [G, E, C]\n");
+  BatchSetup b;
+  b.config = io::readSolveConfig(scratch + "/solve.yaml");
+  WarningLog warnings;
+  warnings.setSink(nullptr);
+  b.session = graph::readSession(b.config, warnings);
+  b.options = graph::smootherOptions(b.config, b.session.interval);
+  return b;
+}
+
 /// nagoya_static (../shared/data): rover and base with the surveyed base, the given systems
 /// ("[G, E, C, J]") and number of bands.
 inline std::string nagoyaYaml(const std::string& dir, const std::string& systems, int frequencies) {
