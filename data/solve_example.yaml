@@ -5,8 +5,11 @@ rover: ../demo_out/sim/rover.obs         # rover RINEX 2.1x / 3.0x observations 
                                          # or a list of pieces of one session: [a.obs, b.crx.gz])
 base: ../demo_out/sim/base.obs           # base station observations (the same)
 nav: [../demo_out/sim/brdc.nav]          # one or more broadcast navigation files (merged)
-# base_position_ecef: [x, y, z]          # m; or base_position_llh: [lat_deg, lon_deg, h_m];
-                                         # default: APPROX POSITION XYZ of the base file
+base_position: header                    # the base file's APPROX POSITION XYZ (the simulator's is the
+                                         #   true point); or base_position_ecef: [x, y, z] (m) or
+                                         #   base_position_llh: [lat_deg, lon_deg, h_m]: one is required.
+                                         #   Checked against the base's own single-point solution over
+                                         #   its first 10 epochs: more than 30 m apart stops the solve.
 imu: ../demo_out/sim/imu.csv             # IMU cluster log (raw counts); with cluster: the solve
 cluster: ../demo_out/sim/cluster.yaml    #   fuses it and ties the epochs with preintegrated IMU
                                          #   factors (leave both out, or --no-imu: GNSS-only)

@@ -1,29 +1,68 @@
 #include "slipguard/gnss/double_difference_pairing.h"
 
+#include <algorithm>
+
 namespace slipguard::gnss {
 
 EpochPairReader::EpochPairReader(RinexObsReader& rover, RinexObsReader& base, double tolerance)
     : rover_(rover), base_(base), tolerance_(tolerance) {}
+
+void EpochPairReader::interpolateBase(Interpolator interpolator, double maxGap) {
+  interpolator_ = std::move(interpolator);
+  maxGap_ = maxGap;
+}
 
 bool EpochPairReader::next(ObservationEpoch& rover, ObservationEpoch& base) {
   if (!started_) {
     haveBase_ = base_.next(baseEpoch_);
     started_ = true;
   }
-  while (haveBase_ && rover_.next(rover)) {
+  // After the base's end, rover epochs are still read while the last base epoch may be held.
+  while ((haveBase_ || (interpolator_ && havePreviousBase_ && !baseDone_)) && rover_.next(rover)) {
     // Pass base epochs that are older than this rover epoch.
-    while (haveBase_ && baseEpoch_.time < rover.time - tolerance_) haveBase_ = base_.next(baseEpoch_);
+    while (haveBase_ && baseEpoch_.time < rover.time - tolerance_) {
+      previousBase_ = std::move(baseEpoch_);
+      havePreviousBase_ = true;
+      haveBase_ = base_.next(baseEpoch_);
+    }
+    // After the base's last epoch (or before its first), within half the interpolation gap: the
+    // nearest base epoch held, its geometry moved to the rover's time (interpolateBaseEpoch with
+    // both ends the same; what the base's clock does meanwhile is common to its satellites).
+    const auto hold = [&](const ObservationEpoch& nearest) {
+      base = interpolator_(nearest, nearest, rover.time);
+      lastBaseAge_ = std::abs(rover.time - nearest.time);
+      ++interpolated_;
+      ++pairs_;
+    };
+    if (!haveBase_ && interpolator_ && havePreviousBase_ && rover.time - previousBase_.time <= 0.5 * maxGap_) {
+      hold(previousBase_);
+      return true;
+    }
     if (!haveBase_) {
+      baseDone_ = true;
       ++unmatched_;
       unpairedRover_ = rover;
       haveUnpairedRover_ = true;
       return false;
     }
     if (baseEpoch_.time - rover.time > tolerance_) {
-      ++unmatched_;  // the base has no epoch at this time
+      // The base has no epoch at this time: between two of its epochs, interpolated.
+      if (interpolator_ && havePreviousBase_ && baseEpoch_.time - previousBase_.time <= maxGap_ + tolerance_) {
+        base = interpolator_(previousBase_, baseEpoch_, rover.time);
+        lastBaseAge_ = std::min(rover.time - previousBase_.time, baseEpoch_.time - rover.time);
+        ++interpolated_;
+        ++pairs_;
+        return true;
+      }
+      if (interpolator_ && !havePreviousBase_ && baseEpoch_.time - rover.time <= 0.5 * maxGap_) {
+        hold(baseEpoch_);
+        return true;
+      }
+      ++unmatched_;
       continue;
     }
     base = baseEpoch_;
+    lastBaseAge_ = 0;
     ++pairs_;
     return true;
   }

@@ -5,6 +5,7 @@
 #include "slipguard/core/error.h"
 #include "slipguard/core/frames.h"
 #include "slipguard/gnss/atmosphere.h"
+#include "slipguard/gnss/base_interpolation.h"
 #include "slipguard/gnss/double_difference_pairing.h"
 #include "slipguard/gnss/doppler_phase_screen.h"
 #include "slipguard/gnss/ephemeris_store.h"
@@ -15,6 +16,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <optional>
 #include <set>
 
@@ -232,7 +234,20 @@ struct SessionReader::State {
   std::optional<GpsTime> lastBaseTime;
   double shortestStep = 1e9;
   bool anyEphemeris = false, anyCommonSatellite = false;
+  std::vector<Eigen::Vector3d> baseSpp;  // the base's own SPP fixes, until checked
+  bool baseChecked = false;
 };
+
+// Median per axis of the base's SPP fixes.
+static Eigen::Vector3d medianOf(std::vector<Eigen::Vector3d> fixes) {
+  Eigen::Vector3d m;
+  for (int axis = 0; axis < 3; ++axis) {
+    std::nth_element(fixes.begin(), fixes.begin() + static_cast<std::ptrdiff_t>(fixes.size() / 2), fixes.end(),
+                     [axis](const Eigen::Vector3d& a, const Eigen::Vector3d& b) { return a[axis] < b[axis]; });
+    m[axis] = fixes[fixes.size() / 2][axis];
+  }
+  return m;
+}
 
 SessionReader::SessionReader(const io::SolveConfig& config, WarningLog& warnings, const SessionReaderOptions& options)
     : config_(config), options_(options), warnings_(warnings) {
@@ -241,6 +256,7 @@ SessionReader::SessionReader(const io::SolveConfig& config, WarningLog& warnings
   if (s.store.keplerCount() == 0)
     throw Error("no GPS/Galileo/BeiDou/QZSS ephemeris in the navigation file(s)", config.nav.front());
   session_.basePosition = config.basePositionEcef.value_or(s.base.header().approxPosition);
+  session_.basePositionSource = config.basePositionEcef ? "config" : "header";
   if (session_.basePosition.norm() < 1.0)
     throw Error("base position unknown: the base file has no APPROX POSITION XYZ; give base_position_ecef or "
                 "base_position_llh in the config",
@@ -292,6 +308,20 @@ SessionReader::SessionReader(const io::SolveConfig& config, WarningLog& warnings
 
   s.baseGeodetic = ecefToGeodetic(session_.basePosition);
   s.pairs.emplace(s.rover, s.base, ddOptions.timeTolerance);
+  // A base slower than the rover (a CORS every 5-30 s): the rover epochs between its epochs get
+  // the base's observations interpolated (gnss/base_interpolation.h), so every rover epoch is
+  // solved and the rover's arcs go on between the base epochs.
+  const double roverInterval = s.rover.header().interval, baseInterval = s.base.header().interval;
+  if (roverInterval > 0 && baseInterval > 1.5 * roverInterval) {
+    const Eigen::Vector3d basePosition = session_.basePosition;
+    const gnss::EphemerisStore* store = &s.store;
+    s.pairs->interpolateBase(
+        [basePosition, store](const gnss::ObservationEpoch& before, const gnss::ObservationEpoch& after, const GpsTime& t) {
+          return gnss::interpolateBaseEpoch(before, after, t, basePosition, *store);
+        },
+        kMaxBaseInterpolationGapS);
+    session_.baseInterpolated = true;
+  }
   state_ = std::move(state);
 }
 
@@ -304,9 +334,10 @@ bool SessionReader::next(SessionEpoch& out) {
   while (s.pairs->next(r, b)) {
     SessionEpoch epoch;
     epoch.time = r.time;
-    epoch.baseAgeSeconds = r.time - b.time;
+    epoch.baseAgeSeconds = s.pairs->lastBaseAge() > 0 ? s.pairs->lastBaseAge() : r.time - b.time;
     if (options_.realTimeEphemerides) s.store.setReceivedBy(r.time);
     s.lastBaseTime = b.time;
+    checkBasePosition(b);
     if (s.previousTime) s.shortestStep = std::min(s.shortestStep, r.time - *s.previousTime);
     s.previousTime = r.time;
     const gnss::SppSolution fix = s.spp->solve(r, s.lastPosition);
@@ -405,12 +436,42 @@ bool SessionReader::next(SessionEpoch& out) {
   return true;
 }
 
+// The base's own SPP over its first epochs against the base position used: stops the session
+// with both named where they are more than kMaxBaseSppOffsetM apart.
+void SessionReader::checkBasePosition(const gnss::ObservationEpoch& base, bool last) {
+  State& s = *state_;
+  if (s.baseChecked) return;
+  if (!last) {
+    const gnss::SppSolution fix = s.spp->solve(base, s.baseSpp.empty() ? std::nullopt : std::optional<Eigen::Vector3d>(s.baseSpp.back()));
+    if (fix.valid) s.baseSpp.push_back(fix.position);
+    if (static_cast<int>(s.baseSpp.size()) < kBaseSppEpochs) return;
+  }
+  s.baseChecked = true;
+  if (s.baseSpp.empty()) return;
+  session_.baseSpp = medianOf(s.baseSpp);
+  session_.baseSppEpochs = static_cast<int>(s.baseSpp.size());
+  session_.baseSppOffsetM = (session_.baseSpp - session_.basePosition).norm();
+  if (session_.baseSppOffsetM <= kMaxBaseSppOffsetM) return;
+  char text[400];
+  const Geodetic g = ecefToGeodetic(session_.basePosition), p = ecefToGeodetic(session_.baseSpp);
+  std::snprintf(text, sizeof text,
+                "the base position (%s: lat %.7f, lon %.7f, h %.2f m) is %.1f m from the base's own single-point "
+                "solution over its first %d epochs (lat %.7f, lon %.7f, h %.2f m): a wrong datum, a forgotten antenna "
+                "height or another station's coordinates?",
+                session_.basePositionSource == "config" ? "from the config" : "the base file's APPROX POSITION XYZ",
+                g.lat * constants::kRadToDeg, g.lon * constants::kRadToDeg, g.h, session_.baseSppOffsetM,
+                session_.baseSppEpochs, p.lat * constants::kRadToDeg, p.lon * constants::kRadToDeg, p.h);
+  throw Error(text, session_.basePositionSource == "config" ? config_.path : config_.base);
+}
+
 std::size_t SessionReader::pairsRead() const { return state_->pairs->pairs(); }
 
 const Session& SessionReader::finish() {
   State& s = *state_;
+  checkBasePosition({}, true);  // a session shorter than kBaseSppEpochs: with what it had
   session_.roverEpochs = s.pairs->pairs() + s.pairs->unmatchedRoverEpochs();
   session_.pairedEpochs = s.pairs->pairs();
+  session_.interpolatedBaseEpochs = s.pairs->interpolatedPairs();
   if (session_.interval <= 0) session_.interval = s.shortestStep < 1e9 ? s.shortestStep : 1.0;
   if (s.pairs->pairs() == 0)
     throw Error("rover and base have no epoch in common (within " + std::to_string(s.timeTolerance) +

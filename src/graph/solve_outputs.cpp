@@ -171,6 +171,18 @@ void writeAmbiguitiesCsv(std::ostream& out, const SessionProblem& problem, const
   }
 }
 
+io::JsonObject basePositionSummary(const Session& session) {
+  io::JsonObject j;
+  j.add("source", session.basePositionSource)
+      .add("x", session.basePosition.x())
+      .add("y", session.basePosition.y())
+      .add("z", session.basePosition.z())
+      .add("spp_epochs", session.baseSppEpochs)
+      .add("interpolated_base_epochs", session.interpolatedBaseEpochs);
+  if (session.baseSppEpochs > 0) j.add("spp_offset_m", session.baseSppOffsetM);
+  return j;
+}
+
 io::JsonObject solveSummary(const Session& session, const SessionProblem& problem, const SmootherResult& result,
                             const io::SolveConfig& config, const SolveTimings& timings, const WarningLog& warnings) {
   const EpochCounts counts = countEpochs(result.epochs);
@@ -214,6 +226,7 @@ io::JsonObject solveSummary(const Session& session, const SessionProblem& proble
   io::JsonObject j;
   j.add("mode", config.mode)
       .add("epochs", result.epochs.size())
+      .add("base_position", basePositionSummary(session))
       .add("rover_epochs", session.roverEpochs)
       .add("paired_epochs", session.pairedEpochs)
       .add("epochs_without_dd", session.epochsWithoutDd)

@@ -307,6 +307,7 @@ SolveRunReport runWindowSolve(const io::SolveConfig& config, WarningLog& warning
   j.add("mode", "window")
       .add("window_s", config.windowSeconds)
       .add("epochs", epochs)
+      .add("base_position", basePositionSummary(session))
       .add("rover_epochs", session.roverEpochs)
       .add("paired_epochs", session.pairedEpochs)
       .add("epochs_without_dd", session.epochsWithoutDd)

@@ -67,7 +67,7 @@ SolveConfig readSolveConfig(const std::string& path) {
   const YAML::Node root = loadYamlFile(path);
   if (!root.IsMap()) throw Error("expected a YAML map of keys (rover, base, nav, ...)", path);
   static const std::set<std::string> known{
-      "rover", "base", "nav", "base_position_ecef", "base_position_llh", "imu", "cluster", "imu_select", "imu_noise", "mode",
+      "rover", "base", "nav", "base_position", "base_position_ecef", "base_position_llh", "imu", "cluster", "imu_select", "imu_noise", "mode",
       "window_s", "systems", "frequencies", "elevation_mask_deg", "output_dir", "code_sigma_m", "carrier_sigma_m",
       "doppler_sigma_mps", "motion_q_horizontal", "motion_q_vertical", "max_gap_s", "ratio_threshold",
       "min_success_rate", "min_fixed_ambiguities", "min_fixed_per_epoch", "max_fixed_sigma_m", "max_iterations",
@@ -85,8 +85,22 @@ SolveConfig readSolveConfig(const std::string& path) {
   c.base = c.baseFiles.front();
   c.nav = inputFiles(root, "nav", path, "broadcast navigation file or list of files");
 
-  if (root["base_position_ecef"] && root["base_position_llh"])
-    throw Error("give base_position_ecef or base_position_llh, not both", path, lineOf(root["base_position_llh"]));
+  const int basePositionKeys = (root["base_position"] ? 1 : 0) + (root["base_position_ecef"] ? 1 : 0) + (root["base_position_llh"] ? 1 : 0);
+  if (basePositionKeys > 1)
+    throw Error("give one of base_position_ecef, base_position_llh and base_position: header, not several", path);
+  if (basePositionKeys == 0)
+    throw Error("the base position is not given: add base_position_ecef: [x, y, z] or base_position_llh: [lat_deg, "
+                "lon_deg, h_m] (the base antenna's surveyed point), or base_position: header to use the base "
+                "file's APPROX POSITION XYZ",
+                path);
+  if (root["base_position"]) {
+    const YAML::Node n = root["base_position"];
+    if (!n.IsScalar() || n.as<std::string>() != "header")
+      throw Error("'base_position': the only value is 'header' (the base file's APPROX POSITION XYZ); give "
+                  "coordinates as base_position_ecef or base_position_llh",
+                  path, lineOf(n));
+    c.basePositionFromHeader = true;
+  }
   if (root["base_position_ecef"]) c.basePositionEcef = yamlVector3(root, "base_position_ecef", path);
   if (root["base_position_llh"]) {
     const Eigen::Vector3d llh = yamlVector3(root, "base_position_llh", path);

@@ -50,7 +50,7 @@ TEST(EvaluateAmbiguities, EveryFixedDdOfTheDemoDriveIsTheTrueInteger) {
             0)
       << log;
   const std::string sim = dir + "/sim";
-  const std::string gnss = "rover: " + sim + "/rover.obs\nbase: " + sim + "/base.obs\nnav: [" + sim + "/brdc.nav]\n";
+  const std::string gnss = "rover: " + sim + "/rover.obs\nbase: " + sim + "/base.obs\nnav: [" + sim + "/brdc.nav]\nbase_position: header\n";
   const std::string imu = gnss + "imu: " + sim + "/imu.csv\ncluster: " + sim + "/cluster.yaml\n";
   struct Run {
     std::string name, yaml, mode;

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <iostream>
 
 using namespace slipguard;
 
@@ -37,6 +38,38 @@ TEST(SolveCommand, BadConfigExitsOneAndWritesNothing) {
   EXPECT_FALSE(std::filesystem::exists(out + "/o"));
 }
 
+// The base position is checked against the base's own single-point solution: 100 m off (a
+// wrong datum or antenna height) stops with both positions named, exit 1 and nothing written;
+// `base_position: header` takes the file's APPROX POSITION XYZ and says so in summary.json.
+TEST(SolveCommand, BasePositionOffStopsAndHeaderIsReported) {
+  SLIPGUARD_REQUIRE_SHARED(dir, "nagoya_static");
+  const std::string out = test::scratchDir();
+  const std::string files = "rover: " + dir + "/rover.obs\nbase: " + dir + "/base.obs\nnav: [" + dir +
+                            "/base.nav]\nsystems: [G]\nfrequencies: 1\n";
+  // 0.0009 deg of latitude: 100 m north of the surveyed point.
+  test::writeFile(out + "/off.yaml", files + "base_position_llh: [35.135607705, 136.977577939, 104.853]\noutput_dir: off\n");
+  std::string log;
+  EXPECT_EQ(test::runCommand(test::slipguardBinary() + " solve " + out + "/off.yaml", &log), 1) << log;
+  EXPECT_NE(log.find("off.yaml"), std::string::npos) << log;
+  EXPECT_NE(log.find("lat 35.1356077"), std::string::npos) << log;             // the position given
+  EXPECT_NE(log.find("single-point solution over its first 10 epochs"), std::string::npos) << log;
+  EXPECT_NE(log.find("lat 35.1347"), std::string::npos) << log;                // the base's own (3.7 m off the point)
+  EXPECT_NE(log.find("is 96.9 m from"), std::string::npos) << log;             // measured
+  EXPECT_FALSE(std::filesystem::exists(out + "/off"));
+
+  test::writeFile(out + "/header.yaml", files + "base_position: header\noutput_dir: header\n");
+  ASSERT_EQ(test::runCommand(test::slipguardBinary() + " solve " + out + "/header.yaml", &log), 0) << log;
+  const std::string summary = test::readFile(out + "/header/summary.json");
+  EXPECT_NE(summary.find("\"source\": \"header\""), std::string::npos) << summary;
+  const double offset = test::jsonNumber(summary, "spp_offset_m");
+  std::cout << "nagoya base: header position " << offset << " m from the base's own SPP\n";
+  EXPECT_LT(offset, 10.0);
+
+  test::writeFile(out + "/given.yaml", files + "base_position_llh: [35.134707705, 136.977577939, 104.853]\noutput_dir: given\n");
+  ASSERT_EQ(test::runCommand(test::slipguardBinary() + " solve " + out + "/given.yaml", &log), 0) << log;
+  EXPECT_NE(test::readFile(out + "/given/summary.json").find("\"source\": \"config\""), std::string::npos);
+}
+
 // With an IMU: --imu-select picks one IMU (states.csv gains attitude and biases, summary.json an
 // imu block); --no-imu solves GNSS-only from the same config; both together are refused.
 TEST(SolveCommand, ImuSelectAndNoImu) {
@@ -48,7 +81,7 @@ TEST(SolveCommand, ImuSelectAndNoImu) {
   ASSERT_EQ(test::runCommand(test::slipguardBinary() + " simulate " + out + "/drive.yaml -o " + out + "/sim", &log), 0) << log;
   const std::string sim = out + "/sim";
   test::writeFile(out + "/solve.yaml", "rover: " + sim + "/rover.obs\nbase: " + sim + "/base.obs\nnav: " + sim +
-                                           "/brdc.nav\nimu: " + sim + "/imu.csv\ncluster: " + sim +
+                                           "/brdc.nav\nbase_position: header\nimu: " + sim + "/imu.csv\ncluster: " + sim +
                                            "/cluster.yaml\nsystems: [G, E, C]\n");
   ASSERT_EQ(test::runCommand(test::slipguardBinary() + " solve " + out + "/solve.yaml --imu-select 0 --out " + out + "/one",
                              &log),

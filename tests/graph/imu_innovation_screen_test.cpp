@@ -278,7 +278,7 @@ std::unique_ptr<FloatSolve> floatSolve(const std::string& dir, const std::string
   const std::filesystem::path work = std::filesystem::temp_directory_path() / "slipguard_tests" / "ImuInnovationScreen" / select;
   std::filesystem::create_directories(work);
   writeFile((work / "solve.yaml").string(), "rover: " + dir + "/rover.obs\nbase: " + dir + "/base.obs\nnav: [" + dir +
-                                                "/brdc.nav]\nsystems: [G, E, C]\nimu: " + dir + "/imu.csv\ncluster: " +
+                                                "/brdc.nav]\nbase_position: header\nsystems: [G, E, C]\nimu: " + dir + "/imu.csv\ncluster: " +
                                                 dir + "/cluster.yaml\nimu_select: " + select + "\n");
   auto s = std::make_unique<FloatSolve>();
   s->config = io::readSolveConfig((work / "solve.yaml").string());

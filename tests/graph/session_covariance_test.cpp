@@ -115,7 +115,7 @@ TEST(SessionCovariance, NagoyaGnssOnlyEqualsCeresCovariance) {
 TEST(SessionCovariance, SimDriveWithImuEqualsCeresCovariance) {
   SLIPGUARD_REQUIRE_SHARED(dir, "sim_drive_a");
   const auto s = solvedFloat("rover: " + dir + "/rover.obs\nbase: " + dir + "/base.obs\nnav: [" + dir +
-                                 "/brdc.nav]\nsystems: [G, E, C]\nimu: " + dir + "/imu.csv\ncluster: " + dir +
+                                 "/brdc.nav]\nbase_position: header\nsystems: [G, E, C]\nimu: " + dir + "/imu.csv\ncluster: " + dir +
                                  "/cluster.yaml\nimu_select: [0]\n",
                              "sim_imu", 60);
   ASSERT_TRUE(s->problem->hasImu());

@@ -96,7 +96,8 @@ TEST(SolveBadInput, BasePositionNotOnTheEarth) {
 
 TEST(SolveBadInput, MissingFileAndUnknownKey) {
   SLIPGUARD_REQUIRE_SHARED(nagoya, "nagoya_static");
-  const std::string files = "rover: " + nagoya + "/rover.obs\nbase: " + nagoya + "/base.obs\n";
+  const std::string files =
+      "rover: " + nagoya + "/rover.obs\nbase: " + nagoya + "/base.obs\nbase_position_llh: [35.134707705, 136.977577939, 104.853]\n";
   EXPECT_NE(solveError(files + "nav: " + nagoya + "/missing.nav\n").find("file not found"), std::string::npos);
   EXPECT_NE(solveError(files + "nav: " + nagoya + "/base.nav\nelevation_mask: 10\n").find("unknown key 'elevation_mask'"),
             std::string::npos);

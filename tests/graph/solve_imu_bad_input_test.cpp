@@ -43,7 +43,7 @@ class SolveImuBadInput : public ::testing::Test {
 
   static std::string yaml(const std::string& imu, const std::string& cluster, const std::string& extra = "") {
     return "rover: " + dir_ + "/rover.obs\nbase: " + dir_ + "/base.obs\nnav: [" + dir_ +
-           "/brdc.nav]\nsystems: [G, E, C]\nimu: " + imu + "\ncluster: " + cluster + "\n" + extra;
+           "/brdc.nav]\nbase_position: header\nsystems: [G, E, C]\nimu: " + imu + "\ncluster: " + cluster + "\n" + extra;
   }
   // The log's rows (after its comment and header lines) whose time satisfies `keep`.
   static std::string filteredLog(const std::string& name, const std::function<bool(double, std::size_t)>& keep) {
@@ -181,7 +181,7 @@ TEST_F(SolveImuBadInput, ImuWithoutClusterIsAnError) {
   writeFile(testSubfolder("config") + "/solve.yaml", "");
   const std::string folder = testSubfolder("config");
   writeFile(folder + "/solve.yaml", "rover: " + dir_ + "/rover.obs\nbase: " + dir_ + "/base.obs\nnav: " + dir_ +
-                                        "/brdc.nav\nimu: " + dir_ + "/imu.csv\n");
+                                        "/brdc.nav\nbase_position: header\nimu: " + dir_ + "/imu.csv\n");
   try {
     io::readSolveConfig(folder + "/solve.yaml");
     ADD_FAILURE() << "imu without cluster accepted";

@@ -20,7 +20,7 @@ namespace slipguard::test {
 namespace {
 
 std::string simDriveYaml(const std::string& dir, const std::string& extra) {
-  return "rover: " + dir + "/rover.obs\nbase: " + dir + "/base.obs\nnav: [" + dir + "/brdc.nav]\nsystems: [G, E, C]\n" +
+  return "rover: " + dir + "/rover.obs\nbase: " + dir + "/base.obs\nnav: [" + dir + "/brdc.nav]\nbase_position: header\nsystems: [G, E, C]\n" +
          extra;
 }
 std::string withImu(const std::string& dir) { return "imu: " + dir + "/imu.csv\ncluster: " + dir + "/cluster.yaml\n"; }
@@ -96,7 +96,7 @@ TEST(SolveImu, SimDriveGpsL1FixesOnlyWithTheImu) {
   const auto truth = io::readTruthCsv(dir + "/truth.csv");
   const std::string l1 = "systems: [G]\nfrequencies: 1\n";
   auto yaml = [&](const std::string& extra) {
-    return "rover: " + dir + "/rover.obs\nbase: " + dir + "/base.obs\nnav: [" + dir + "/brdc.nav]\n" + l1 + extra;
+    return "rover: " + dir + "/rover.obs\nbase: " + dir + "/base.obs\nnav: [" + dir + "/brdc.nav]\nbase_position: header\n" + l1 + extra;
   };
   const auto imu = scoreAgainstTruth(solutionOf(solveYaml(yaml(withImu(dir)), "cluster")), truth);
   const auto gnss = scoreAgainstTruth(solutionOf(solveYaml(yaml(""), "gnss")), truth);
@@ -142,7 +142,7 @@ TEST(SolveImu, OwnSimulatorBiasesAgreeWithTruthWithinTheirSigmas) {
   const std::string dir = testSubfolder("sim");
   sim::runSimulation(sim::loadScenario(std::string(SLIPGUARD_SOURCE_DIR) + "/data/sim_drive.yaml"), dir);
   const auto config = solveYaml("rover: " + dir + "/rover.obs\nbase: " + dir + "/base.obs\nnav: [" + dir +
-                                    "/brdc.nav]\nsystems: [G, E, C]\n" + withImu(dir),
+                                    "/brdc.nav]\nbase_position: header\nsystems: [G, E, C]\n" + withImu(dir),
                                 "solve");
   // Weights of the fusion from summary.json; scale/misalignment matrices from the truth header.
   std::ifstream summary(config.outputDir + "/summary.json");
@@ -221,7 +221,7 @@ TEST(SolveImu, AFailingImuIsExcludedAndTheSolveStaysWithin20PercentOfTheHealthyR
     const std::string dir = testSubfolder(name);
     sim::runSimulation(sim::loadScenario(std::string(SLIPGUARD_SOURCE_DIR) + "/data/" + name + ".yaml"), dir);
     const auto config = solveYaml("rover: " + dir + "/rover.obs\nbase: " + dir + "/base.obs\nnav: [" + dir +
-                                      "/brdc.nav]\nsystems: [G, E, C]\n" + withImu(dir),
+                                      "/brdc.nav]\nbase_position: header\nsystems: [G, E, C]\n" + withImu(dir),
                                   "solve");
     std::ifstream summary(config.outputDir + "/summary.json");
     const std::string json((std::istreambuf_iterator<char>(summary)), std::istreambuf_iterator<char>());

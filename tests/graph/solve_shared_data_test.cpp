@@ -195,7 +195,7 @@ TEST(SolveSharedData, Sept3034FixesMoreThanRtklibAndL1AgreesWithL1L2) {
 TEST(SolveSharedData, SimDriveGnssOnly) {
   SLIPGUARD_REQUIRE_SHARED(dir, "sim_drive_a");
   const auto config = solveYaml("rover: " + dir + "/rover.obs\nbase: " + dir + "/base.obs\nnav: [" + dir +
-                                    "/brdc.nav]\nsystems: [G, E, C]\n",
+                                    "/brdc.nav]\nbase_position: header\nsystems: [G, E, C]\n",
                                 "sim");
   const auto truth = io::readTruthCsv(dir + "/truth.csv");
   const auto s = scoreAgainstTruth(solutionOf(config), truth);

@@ -23,7 +23,7 @@ TEST(SolveSlipBlocks, TwoHertzTunnelDriveBatchRepairsAtLeastAsManyAsTheWindow) {
   const std::string sim = testSubfolder("sim");
   sim::runSimulation(sim::loadScenario(std::string(SLIPGUARD_SOURCE_DIR) + "/data/sim_drive_2hz.yaml"), sim);
   const std::string inputs = "rover: " + sim + "/rover.obs\nbase: " + sim + "/base.obs\nnav: [" + sim +
-                             "/brdc.nav]\nsystems: [G, E, C]\n";
+                             "/brdc.nav]\nbase_position: header\nsystems: [G, E, C]\n";
   const std::string imu = "imu: " + sim + "/imu.csv\ncluster: " + sim + "/cluster.yaml\n";
   const auto truth = io::readTruthCsv(sim + "/truth.csv");
   const io::AmbiguityTruthTable integers(io::readAmbiguitiesTruthCsv(sim + "/ambiguities_truth.csv"));

@@ -154,7 +154,7 @@ TEST(SolveSlipTable, ClusterRepairsReacquisitionsAfterLongerGapsThanOneImuOrNone
        noiseOption("cluster", "4 x MPU6050 cluster", dir + "/cluster_noise.yaml")},
       gap);
 
-  writeFile(dir + "/solve.yaml", "rover: sim/rover.obs\nbase: sim/base.obs\nnav: [sim/brdc.nav]\nimu: sim/imu.csv\n"
+  writeFile(dir + "/solve.yaml", "rover: sim/rover.obs\nbase: sim/base.obs\nnav: [sim/brdc.nav]\nbase_position: header\nimu: sim/imu.csv\n"
                                  "cluster: sim/cluster.yaml\nsystems: [G, E, C]\nfrequencies: 2\nelevation_mask_deg: 15\n"
                                  "output_dir: solve\n");
   const io::SolveConfig config = io::readSolveConfig(dir + "/solve.yaml");

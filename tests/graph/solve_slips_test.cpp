@@ -91,7 +91,7 @@ TEST(SolveSlips, GeonetFifteenInjectedSlipsAtThirtySeconds) {
 TEST(SolveSlips, SimDriveClusterDetectsAndRepairsItsSlipsAndReacquisitions) {
   SLIPGUARD_REQUIRE_SHARED(dir, "sim_drive_a");
   const auto config = solveYaml("rover: " + dir + "/rover.obs\nbase: " + dir + "/base.obs\nnav: [" + dir +
-                                    "/brdc.nav]\nsystems: [G, E, C]\nimu: " + dir + "/imu.csv\ncluster: " + dir +
+                                    "/brdc.nav]\nbase_position: header\nsystems: [G, E, C]\nimu: " + dir + "/imu.csv\ncluster: " + dir +
                                     "/cluster.yaml\n",
                                 "cluster");
   const auto a = scoreAgainstTruth(solutionOf(config), io::readTruthCsv(dir + "/truth.csv"));

@@ -65,7 +65,7 @@ struct BatchSetup {
 inline BatchSetup simDriveABatch(const std::string& dir, const std::string& name) {
   const std::string scratch = testSubfolder(name);
   writeFile(scratch + "/solve.yaml", "rover: " + dir + "/rover.obs\nbase: " + dir + "/base.obs\nnav: [" + dir +
-                                         "/brdc.nav]\nsystems: [G, E, C]\n");
+                                         "/brdc.nav]\nbase_position: header\nsystems: [G, E, C]\n");
   BatchSetup b;
   b.config = io::readSolveConfig(scratch + "/solve.yaml");
   WarningLog warnings;

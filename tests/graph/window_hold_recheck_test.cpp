@@ -23,7 +23,7 @@ WindowRun runWindow(const std::string& dir, const std::string& name,
                     const std::function<void(int, int, double&)>& hook, const int* watchedArc) {
   const std::string scratch = testSubfolder(name);
   writeFile(scratch + "/solve.yaml", "rover: " + dir + "/rover.obs\nbase: " + dir + "/base.obs\nnav: [" + dir +
-                                         "/brdc.nav]\nsystems: [G, E, C]\n");
+                                         "/brdc.nav]\nbase_position: header\nsystems: [G, E, C]\n");
   const io::SolveConfig config = io::readSolveConfig(scratch + "/solve.yaml");
   WarningLog warnings;
   warnings.setSink(nullptr);

@@ -21,7 +21,7 @@ namespace {
 constexpr double kImuStart = 1403252700.0;  // gpst of sim_drive_a's first IMU row
 
 std::string simYaml(const std::string& dir, const std::string& imu) {
-  return "rover: " + dir + "/rover.obs\nbase: " + dir + "/base.obs\nnav: [" + dir + "/brdc.nav]\nsystems: [G, E, C]\nimu: " +
+  return "rover: " + dir + "/rover.obs\nbase: " + dir + "/base.obs\nnav: [" + dir + "/brdc.nav]\nbase_position: header\nsystems: [G, E, C]\nimu: " +
          imu + "\ncluster: " + dir + "/cluster.yaml\nmode: window\n";
 }
 

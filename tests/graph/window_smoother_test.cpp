@@ -26,7 +26,7 @@ std::string nagoyaYaml(const std::string& dir, const std::string& rover = "") {
 }
 
 std::string simYaml(const std::string& dir) {
-  return "rover: " + dir + "/rover.obs\nbase: " + dir + "/base.obs\nnav: [" + dir + "/brdc.nav]\nsystems: [G, E, C]\n";
+  return "rover: " + dir + "/rover.obs\nbase: " + dir + "/base.obs\nnav: [" + dir + "/brdc.nav]\nbase_position: header\nsystems: [G, E, C]\n";
 }
 
 void print(const std::string& name, const io::AccuracyScore& s) {
@@ -254,7 +254,7 @@ TEST(WindowSmoother, BaseThatStopsIsBridgedByTheImuThenSingle) {
   const std::string scratch = testSubfolder("base_stops_imu");
   writeFile(scratch + "/base.obs", firstEpochs(dir + "/base.obs", 200));
   writeFile(scratch + "/solve.yaml", "rover: " + dir + "/rover.obs\nbase: " + scratch + "/base.obs\nnav: [" + dir +
-                                         "/brdc.nav]\nsystems: [G, E, C]\nimu: " + dir + "/imu.csv\ncluster: " + dir +
+                                         "/brdc.nav]\nbase_position: header\nsystems: [G, E, C]\nimu: " + dir + "/imu.csv\ncluster: " + dir +
                                          "/cluster.yaml\nmode: window\nmax_imu_bridge_s: 10\n");
   const io::SolveConfig config = io::readSolveConfig(scratch + "/solve.yaml");
   WarningLog warnings;

@@ -28,7 +28,7 @@ std::string errorOf(const std::string& body) {
 }
 
 TEST(SolveConfig, DefaultsAndRelativePaths) {
-  const std::string dir = setup("rover: rover.obs\nbase: base.obs\nnav: brdc.nav\n");
+  const std::string dir = setup("rover: rover.obs\nbase: base.obs\nnav: brdc.nav\nbase_position: header\n");
   const SolveConfig c = readSolveConfig(dir + "/solve.yaml");
   EXPECT_EQ(std::filesystem::path(c.rover), std::filesystem::path(dir) / "rover.obs");
   ASSERT_EQ(c.nav.size(), 1u);
@@ -37,7 +37,25 @@ TEST(SolveConfig, DefaultsAndRelativePaths) {
   EXPECT_EQ(c.systems, "GECJ");
   EXPECT_DOUBLE_EQ(c.elevationMaskDeg, 15.0);
   EXPECT_FALSE(c.basePositionEcef.has_value());
+  EXPECT_TRUE(c.basePositionFromHeader);
   EXPECT_EQ(std::filesystem::path(c.outputDir), std::filesystem::path(dir) / "out");
+}
+
+// The base position is explicit: coordinates, or `base_position: header` for the base file's
+// APPROX POSITION XYZ; nothing given is an error that says what to write.
+TEST(SolveConfig, BasePositionMustBeGiven) {
+  const std::string files = "rover: rover.obs\nbase: base.obs\nnav: brdc.nav\n";
+  const std::string none = errorOf(files);
+  EXPECT_NE(none.find("the base position is not given"), std::string::npos) << none;
+  EXPECT_NE(none.find("base_position: header"), std::string::npos) << none;
+  EXPECT_NE(none.find("solve.yaml"), std::string::npos) << none;
+  EXPECT_NE(errorOf(files + "base_position: approx\n").find("the only value is 'header'"), std::string::npos);
+  EXPECT_NE(errorOf(files + "base_position: header\nbase_position_ecef: [-3817681.1, 3562839.4, 3650159.2]\n").find("not several"),
+            std::string::npos);
+  const std::string dir = setup(files + "base_position_ecef: [-3817681.1, 3562839.4, 3650159.2]\n");
+  const SolveConfig c = readSolveConfig(dir + "/solve.yaml");
+  ASSERT_TRUE(c.basePositionEcef.has_value());
+  EXPECT_FALSE(c.basePositionFromHeader);
 }
 
 TEST(SolveConfig, AllKeys) {
@@ -63,11 +81,11 @@ TEST(SolveConfig, AllKeys) {
 }
 
 TEST(SolveConfig, ImuKeys) {
-  const std::string dir = setup("rover: rover.obs\nbase: base.obs\nnav: brdc.nav\n");
+  const std::string dir = setup("rover: rover.obs\nbase: base.obs\nnav: brdc.nav\nbase_position: header\n");
   test::writeFile(dir + "/imu.csv", "gpst,imu,gx,gy,gz,ax,ay,az\n");
   test::writeFile(dir + "/cluster.yaml", "imus: []\n");
   test::writeFile(dir + "/noise.yaml", "rate_hz: 100\n");
-  test::writeFile(dir + "/solve.yaml", "rover: rover.obs\nbase: base.obs\nnav: brdc.nav\nimu: imu.csv\ncluster: cluster.yaml\n"
+  test::writeFile(dir + "/solve.yaml", "rover: rover.obs\nbase: base.obs\nnav: brdc.nav\nbase_position: header\nimu: imu.csv\ncluster: cluster.yaml\n"
                                  "imu_select: [0, 2]\nimu_noise: noise.yaml\nmax_imu_bridge_s: 12\n");
   const SolveConfig c = readSolveConfig(dir + "/solve.yaml");
   EXPECT_EQ(c.imu, dir + "/imu.csv");
@@ -75,25 +93,26 @@ TEST(SolveConfig, ImuKeys) {
   EXPECT_EQ(c.imuNoise, dir + "/noise.yaml");
   EXPECT_EQ(c.imuSelect, (std::vector<int>{0, 2}));
   EXPECT_DOUBLE_EQ(c.maxImuBridgeSeconds, 12.0);
-  test::writeFile(dir + "/solve.yaml", "rover: rover.obs\nbase: base.obs\nnav: brdc.nav\ncluster: cluster.yaml\n");
+  test::writeFile(dir + "/solve.yaml", "rover: rover.obs\nbase: base.obs\nnav: brdc.nav\nbase_position: header\ncluster: cluster.yaml\n");
   EXPECT_THROW(readSolveConfig(dir + "/solve.yaml"), Error);
-  test::writeFile(dir + "/solve.yaml", "rover: rover.obs\nbase: base.obs\nnav: brdc.nav\nmax_imu_bridge_s: -1\n");
+  test::writeFile(dir + "/solve.yaml", "rover: rover.obs\nbase: base.obs\nnav: brdc.nav\nbase_position: header\nmax_imu_bridge_s: -1\n");
   EXPECT_THROW(readSolveConfig(dir + "/solve.yaml"), Error);
 }
 
 TEST(SolveConfig, BadInputNamesFileLineAndKey) {
   const std::string base = "rover: rover.obs\nbase: base.obs\nnav: brdc.nav\n";
-  EXPECT_NE(errorOf(base + "elevation_msk: 10\n").find("unknown key 'elevation_msk'"), std::string::npos);
-  EXPECT_NE(errorOf(base + "elevation_msk: 10\n").find("solve.yaml:4"), std::string::npos);
+  const std::string withBase = base + "base_position: header\n";
+  EXPECT_NE(errorOf(withBase + "elevation_msk: 10\n").find("unknown key 'elevation_msk'"), std::string::npos);
+  EXPECT_NE(errorOf(withBase + "elevation_msk: 10\n").find("solve.yaml:5"), std::string::npos);
   EXPECT_NE(errorOf("rover: missing.obs\nbase: base.obs\nnav: brdc.nav\n").find("file not found"), std::string::npos);
   EXPECT_NE(errorOf("rover: rover.obs\nnav: brdc.nav\n").find("'base'"), std::string::npos);
-  EXPECT_NE(errorOf(base + "frequencies: 4\n").find("'frequencies': must be in 1..3"), std::string::npos);
-  EXPECT_NE(errorOf(base + "systems: [G, X]\n").find("unknown system 'X'"), std::string::npos);
-  EXPECT_NE(errorOf(base + "mode: online\n").find("'mode'"), std::string::npos);
+  EXPECT_NE(errorOf(withBase + "frequencies: 4\n").find("'frequencies': must be in 1..3"), std::string::npos);
+  EXPECT_NE(errorOf(withBase + "systems: [G, X]\n").find("unknown system 'X'"), std::string::npos);
+  EXPECT_NE(errorOf(withBase + "mode: online\n").find("'mode'"), std::string::npos);
   EXPECT_NE(errorOf(base + "base_position_ecef: [1, 2, 3]\n").find("not on the Earth"), std::string::npos);
   EXPECT_NE(errorOf(base + "base_position_ecef: [1, 2]\n").find("list of 3 numbers"), std::string::npos);
-  EXPECT_NE(errorOf(base + "carrier_sigma_m: -1\n").find("must be positive"), std::string::npos);
-  EXPECT_NE(errorOf(base + "min_success_rate: 1\n").find("below 1"), std::string::npos);
+  EXPECT_NE(errorOf(withBase + "carrier_sigma_m: -1\n").find("must be positive"), std::string::npos);
+  EXPECT_NE(errorOf(withBase + "min_success_rate: 1\n").find("below 1"), std::string::npos);
   EXPECT_NE(errorOf("rover: [oops\n").find("YAML syntax error"), std::string::npos);
   EXPECT_NE(errorOf("- a\n- b\n").find("expected a YAML map"), std::string::npos);
 }

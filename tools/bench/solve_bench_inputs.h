@@ -177,6 +177,8 @@ inline void writeSolveConfig(const Dataset& d, const Variant& v, const fs::path&
     std::string a, b, c;
     in >> a >> b >> c;
     f << "base_position_llh: [" << a << ", " << b << ", " << c << "]\n";
+  } else {
+    f << "base_position: header\n";
   }
   f << "systems: [";
   for (std::size_t i = 0; i < d.systems.size(); ++i) f << (i ? ", " : "") << d.systems[i];

@@ -162,7 +162,7 @@ int main(int argc, char** argv) {
     const fs::path dir = fs::temp_directory_path() / "slipguard_solve_profile_bench";
     fs::create_directories(dir);
     const std::string common = "rover: " + (d / "rover.obs").string() + "\nbase: " + (d / "base.obs").string() + "\nnav: [" +
-                               (d / "brdc.nav").string() + "]\nsystems: [G, E, C]\nfrequencies: 2\nelevation_mask_deg: 15\n" +
+                               (d / "brdc.nav").string() + "]\nbase_position: header\nsystems: [G, E, C]\nfrequencies: 2\nelevation_mask_deg: 15\n" +
                                "output_dir: " + (dir / "out").string() + "\n";
     const std::string imu = "imu: " + (d / "imu.csv").string() + "\ncluster: " + (d / "cluster.yaml").string() + "\n";
     std::ofstream(dir / "sim_drive_a_gnss.yaml") << common;

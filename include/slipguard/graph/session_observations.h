@@ -89,6 +89,14 @@ struct SessionEpoch {
 
 struct Session {
   Eigen::Vector3d basePosition = Eigen::Vector3d::Zero();
+  std::string basePositionSource;  // "config" or "header" (base_position: header)
+  // The base's own single-point solution (the median of its first kBaseSppEpochs valid ones)
+  // and its distance from basePosition, checked against kMaxBaseSppOffsetM.
+  Eigen::Vector3d baseSpp = Eigen::Vector3d::Zero();
+  double baseSppOffsetM = std::numeric_limits<double>::quiet_NaN();
+  int baseSppEpochs = 0;
+  bool baseInterpolated = false;  // the base records less often: rover epochs between its epochs interpolated
+  std::size_t interpolatedBaseEpochs = 0;
   double interval = 1.0;  // s, the rover's nominal epoch interval
   std::vector<SessionEpoch> epochs;  // paired epochs with at least one double difference
   std::map<char, std::vector<char>> bands;  // system -> bands used, in priority order
@@ -108,6 +116,14 @@ std::vector<char> bandPriority(char system);
 /// files are read whole at construction (a day of broadcast ephemerides is small).
 /// The constructor throws slipguard::Error for the header-level problems readSession names.
 inline constexpr const char* kWarnAwaitingEphemeris = "ephemeris_not_yet_broadcast";
+/// The base position given (or the header's) must lie within this of the base's own single-point
+/// solution (a wrong datum, a forgotten antenna height, another station's coordinates: tens of
+/// metres to kilometres; an SPP is good to a few metres), over its first this many epochs.
+inline constexpr double kMaxBaseSppOffsetM = 30.0;
+inline constexpr int kBaseSppEpochs = 10;
+/// A base epoch is interpolated between two base epochs at most this far apart (a CORS at 30 s;
+/// a longer gap is an outage, and the rover's epochs in it are left out).
+inline constexpr double kMaxBaseInterpolationGapS = 60.0;
 /// A GLONASS satellite-epoch left out: its frequency channel (so its wavelength) is unknown.
 inline constexpr const char* kWarnGlonassChannelUnknown = "glonass_channel_unknown";
 
@@ -139,6 +155,7 @@ class SessionReader {
   const Session& finish();
 
  private:
+  void checkBasePosition(const gnss::ObservationEpoch& base, bool last = false);
   struct State;
   io::SolveConfig config_;
   SessionReaderOptions options_;

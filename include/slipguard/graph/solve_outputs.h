@@ -34,6 +34,10 @@ void writeStatesCsv(std::ostream& out, const SmootherResult& result);
 void writeResidualsCsv(std::ostream& out, const SessionProblem& problem);
 void writeSlipsCsv(std::ostream& out, const SlipStageResult& slips);
 void writeAmbiguitiesCsv(std::ostream& out, const SessionProblem& problem, const AmbiguityFixing& fixing);
+/// summary.json's `base_position`: the position used, where it came from (config or header) and
+/// its distance from the base's own single-point solution (SessionReader's check).
+io::JsonObject basePositionSummary(const Session& session);
+
 io::JsonObject solveSummary(const Session& session, const SessionProblem& problem, const SmootherResult& result,
                             const io::SolveConfig& config, const SolveTimings& timings, const WarningLog& warnings);
 

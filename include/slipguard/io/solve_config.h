@@ -19,7 +19,12 @@ struct SolveConfig {
   std::string rover, base;
   std::vector<std::string> roverFiles, baseFiles;
   std::vector<std::string> nav;
-  std::optional<Eigen::Vector3d> basePositionEcef;  // default: the base file's APPROX POSITION
+  // The base antenna's position: from base_position_ecef / _llh, or the base file's APPROX
+  // POSITION XYZ where the config says `base_position: header` (one of them must be given: a
+  // wrong datum or a forgotten antenna height should not pass unseen; graph::SessionReader
+  // compares it with the base's own single-point solution).
+  std::optional<Eigen::Vector3d> basePositionEcef;
+  bool basePositionFromHeader = false;
   /// roverFiles, or {rover} where only that is set.
   std::vector<std::string> roverPaths() const { return roverFiles.empty() ? std::vector<std::string>{rover} : roverFiles; }
   std::vector<std::string> basePaths() const { return baseFiles.empty() ? std::vector<std::string>{base} : baseFiles; }
