@@ -46,12 +46,6 @@ std::vector<std::pair<FactorId, double>> footprintRises(const CarrierCosts& befo
 
 }  // namespace
 
-double attributedRise(const CarrierCosts& before, const CarrierCosts& after, const CostFootprint& footprint) {
-  double rise = 0;
-  for (const auto& [id, r] : footprintRises(before, after, footprint)) rise += r;
-  return rise;
-}
-
 double attributedRise(const CarrierCosts& before, const CarrierCosts& after, const std::vector<CostFootprint>& footprints) {
   std::map<FactorId, double> rises;
   for (const auto& fp : footprints)

@@ -13,6 +13,7 @@
 #include <map>
 #include <string>
 #include <tuple>
+#include <utility>
 #include <vector>
 
 namespace slipguard::graph {
@@ -23,6 +24,7 @@ class CarrierCosts {
   using Key = std::tuple<gnss::SatId, gnss::SatId, std::string>;  // sat, ref, signal
   using EpochCosts = std::map<Key, double>;
   explicit CarrierCosts(SessionProblem& problem);
+  explicit CarrierCosts(std::map<int, EpochCosts> byEpoch) : byEpoch_(std::move(byEpoch)) {}
   const std::map<int, EpochCosts>& byEpoch() const { return byEpoch_; }
 
  private:
@@ -35,9 +37,6 @@ struct CostFootprint {
   std::string signal;
   int firstEpoch = 0, lastEpoch = -1;
 };
-
-/// Sum over the footprint's factors present in both of (cost in `after` - cost in `before`).
-double attributedRise(const CarrierCosts& before, const CarrierCosts& after, const CostFootprint& footprint);
 
 /// The decisions to undo: those whose footprint's rise exceeds `allowed` (per decision) and
 /// averages at least one sigma's worth per factor (0.5), taken greedily, the most concentrated
