@@ -4,6 +4,7 @@
 #include "slipguard/core/error.h"
 #include "slipguard/core/statistics.h"
 #include "slipguard/graph/ambiguity_fixing.h"
+#include "slipguard/graph/arc_jumps.h"
 #include "window_smoother_parts.h"
 
 #include <algorithm>
@@ -198,18 +199,46 @@ void WindowSmoother::decidePendingSlips(const Linearization& lin) {
     slip.decision.status = *integer == 0.0 ? "rejected" : "repaired";  // 0: no slip, the arc goes on
     slip.repairLatencyEpochs = headIndex - slip.epochIndex;
   };
-  std::vector<PendingSlip> open;
+  // The jumps determined to slipRepairMaxSigma are decided now, jointly and by the batch's rule
+  // (arc_jumps.h resolveArcJumps: LAMBDA with the ratio test and success rate, and the model
+  // test with the multipath floor); the others wait.
+  std::vector<PendingSlip> open, determined;
   for (const auto& p : pending_) {
     if (!activeArcs_.count(p.arc) || !activeArcs_.count(p.previous)) continue;
-    const double jump = jumpOf(p);
-    const double sigma = std::sqrt(std::max(0.0, jumpCovariance(p, p)));
-    if (sigma > options_.slipRepairMaxSigma) {
-      open.push_back(p);
-      continue;
+    (std::sqrt(std::max(0.0, jumpCovariance(p, p))) > options_.slipRepairMaxSigma ? open : determined).push_back(p);
+  }
+  if (!determined.empty()) {
+    const Eigen::Index n = static_cast<Eigen::Index>(determined.size());
+    std::vector<ArcJump> jumps;
+    Eigen::MatrixXd C(n, n);
+    for (Eigen::Index i = 0; i < n; ++i) {
+      const PendingSlip& p = determined[static_cast<std::size_t>(i)];
+      for (Eigen::Index j = 0; j < n; ++j) C(i, j) = jumpCovariance(p, determined[static_cast<std::size_t>(j)]);
+      jumps.push_back(ArcJump{p.previous, p.arc, jumpOf(p), std::sqrt(std::max(0.0, C(i, i))), std::nullopt});
     }
-    const double integer = std::round(jump);
-    const bool repaired = std::abs(jump - integer) <= std::min(0.25, std::max(3.0 * sigma, 0.05));
-    record(p, jump, sigma, repaired ? std::optional<double>(integer) : std::nullopt, "");
+    // Both sides held (after a whole-sky outage the new arcs are fixed a few epochs on, the old
+    // ones were before it): the jumps are determined to ~2e-3 cycles and C may be singular,
+    // which LAMBDA refuses; the model test alone decides them (within its bound of an integer).
+    const bool held = C.diagonal().maxCoeff() < kHeldVariance;
+    const double zModel = std::sqrt(chiSquareUpperQuantile(1, options_.slipModelFalseAlarm));
+    bool refused = false;
+    if (!held) {
+      const ArcJumpValidation v = resolveArcJumps(jumps, C, arcs_, bands_, options_.slipValidation, options_.slipRepairMaxSigma,
+                                                  options_.slipModelFalseAlarm, options_.slipJumpSigmaFloor);
+      refused = v.reason.find("refused") != std::string::npos;  // a covariance LAMBDA refuses: wait an epoch
+    }
+    for (std::size_t i = 0; i < jumps.size(); ++i) {
+      if (refused) {
+        open.push_back(determined[i]);
+        continue;
+      }
+      const ArcJump& j = jumps[i];
+      std::optional<double> integer;
+      if (j.integer) integer = static_cast<double>(*j.integer);
+      const double k = std::round(j.floatCycles);
+      if (held && std::abs(j.floatCycles - k) <= zModel * std::hypot(j.sigma, options_.slipJumpSigmaFloor)) integer = k;
+      record(determined[i], j.floatCycles, j.sigma, integer, "");
+    }
   }
   // Every arc of a signal broken at once (a whole-sky outage): their jumps share the common shift
   // of the SD ambiguities, which no double difference sees, so none is determined alone. Their

@@ -11,8 +11,9 @@
 //   4. slips the pre-screens missed: a carrier of the new epoch whose residual is beyond the
 //      test threshold while its satellite's other DDs agree starts a new arc; every new arc whose
 //      earlier arc is still in the window (LLI, pre-screen, gap, this test) waits for its jump
-//      to be determined: within 3 sigma of an integer and sigma below slipRepairMaxSigma, the
-//      two arcs are tied by that integer (repaired; 0: rejected); where every arc of a signal
+//      to be determined: those with sigma below slipRepairMaxSigma are decided by the batch's
+//      rule (arc_jumps.h resolveArcJumps: LAMBDA, ratio, success rate, model test), the two arcs
+//      tied by the validated integer (repaired; 0: rejected); where every arc of a signal
 //      broke at once (a whole-sky outage) the jumps' differences are resolved jointly and the
 //      common shift rounded; an arc whose earlier one leaves the window undecided stays new;
 //   5. the window's information matrix (Jacobian of every residual at the solution, dense: the
@@ -72,6 +73,8 @@ struct WindowOptions {
   double slipJointMaxSigma = 0.25;    // cycles: jumps tried jointly in differences (whole-sky outages)
   double pendingArcKeepSeconds = 10.0;  // an ended arc a jump decision waits on stays this long after the break
   gnss::AmbiguityResolutionOptions slipValidation{3.0, 0.999, 1};  // ratio, success rate, min fixed
+  double slipModelFalseAlarm = 1e-3;  // the jumps' fit to their integers (the batch's, arc_jumps.h)
+  double slipJumpSigmaFloor = 0.02;   // cycles (the batch's)
   // IMU sessions (options.smoother.problem.imu set; it must outlive the smoother): the states
   // carry attitude and biases, consecutive states are tied by the preintegrated IMU factor and
   // the bias random walk, each new state is the IMU's prediction from the one before, and the
