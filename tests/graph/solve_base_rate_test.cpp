@@ -67,6 +67,13 @@ TEST(SolveBaseRate, NagoyaWithItsBaseAtFiveAndThirtySeconds) {
     EXPECT_GE(s.fixRate, c.minFix);
     EXPECT_LE(s.horizontalRms, c.maxHorizontal);
     EXPECT_LE(s.verticalRms, c.maxVertical);
+    // The window reads the base one epoch ahead of the rover (a file, not a live stream).
+    const io::AccuracyScore window =
+        scoreAgainstPoint(solutionOf(solveYaml(yaml + "mode: window\n", "window_" + std::to_string(c.step))), nagoyaRoverTruth());
+    printScore("  window mode", window);
+    EXPECT_EQ(window.epochs, clean.epochs);
+    EXPECT_GE(window.fixRate, c.minFix);
+    EXPECT_LE(window.horizontalRms, c.maxHorizontal);
     if (haveRnx2rtkp()) {  // RTKLIB combined on the same files (G+E+C+J = navsys 57, L1+L2)
       const auto rtklib = scoreAgainstPoint(runRtklib(config.outputDir, "combined", 57, 2, kNagoyaBase, dir + "/rover.obs", base,
                                                       dir + "/base.nav"),
