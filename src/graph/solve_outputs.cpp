@@ -52,9 +52,8 @@ void writeSolutionPos(std::ostream& out, const SmootherResult& result, const io:
   std::vector<io::PosRecord> records;
   records.reserve(result.epochs.size());
   for (const auto& e : result.epochs) records.push_back(posRecordOf(e));
-  std::vector<std::string> header{"program   : slipguard " SLIPGUARD_VERSION " solve (batch factor-graph smoother)",
-                                  "inp file  : " + config.rover, "inp file  : " + config.base};
-  for (const auto& n : config.nav) header.push_back("inp file  : " + n);
+  std::vector<std::string> header{"program   : slipguard " SLIPGUARD_VERSION " solve (batch factor-graph smoother)"};
+  for (const auto& f : inputFilesOf(config)) header.push_back("inp file  : " + f);
   header.push_back(result.imu ? "pos mode  : Kinematic (batch smoother, preintegrated IMU factors)"
                               : "pos mode  : Kinematic (batch smoother, white-noise acceleration)");
   header.push_back("freqs     : " + std::to_string(config.frequencies));
@@ -169,6 +168,13 @@ void writeAmbiguitiesCsv(std::ostream& out, const SessionProblem& problem, const
     }
     out << '\n';
   }
+}
+
+std::vector<std::string> inputFilesOf(const io::SolveConfig& config) {
+  std::vector<std::string> files = config.roverPaths();
+  for (const auto& f : config.basePaths()) files.push_back(f);
+  for (const auto& f : config.nav) files.push_back(f);
+  return files;
 }
 
 io::JsonObject basePositionSummary(const Session& session) {

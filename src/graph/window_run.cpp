@@ -46,9 +46,8 @@ io::JsonObject latencyJson(const std::vector<double>& seconds) {
 }
 
 std::vector<std::string> posHeader(const io::SolveConfig& config, const std::string& what) {
-  std::vector<std::string> h{"program   : slipguard " SLIPGUARD_VERSION " solve (sliding window, " + what + ")",
-                             "inp file  : " + config.rover, "inp file  : " + config.base};
-  for (const auto& n : config.nav) h.push_back("inp file  : " + n);
+  std::vector<std::string> h{"program   : slipguard " SLIPGUARD_VERSION " solve (sliding window, " + what + ")"};
+  for (const auto& f : inputFilesOf(config)) h.push_back("inp file  : " + f);
   char buf[96];
   std::snprintf(buf, sizeof buf, "pos mode  : Kinematic (fixed-lag window %.1f s, white-noise acceleration)",
                 config.windowSeconds);

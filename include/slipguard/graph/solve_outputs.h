@@ -34,6 +34,9 @@ void writeStatesCsv(std::ostream& out, const SmootherResult& result);
 void writeResidualsCsv(std::ostream& out, const SessionProblem& problem);
 void writeSlipsCsv(std::ostream& out, const SlipStageResult& slips);
 void writeAmbiguitiesCsv(std::ostream& out, const SessionProblem& problem, const AmbiguityFixing& fixing);
+/// Every input file, in the .pos header's order: the rover's pieces, the base's, the nav files.
+std::vector<std::string> inputFilesOf(const io::SolveConfig& config);
+
 /// summary.json's `base_position`: the position used, where it came from (config or header) and
 /// its distance from the base's own single-point solution (SessionReader's check).
 io::JsonObject basePositionSummary(const Session& session);
