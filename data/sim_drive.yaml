@@ -96,6 +96,10 @@ gnss:
   doppler_sigma_hz: 0.03                  # [0.03]
   multipath: {code_m: 0.5, phase_m: 0.003, tau_s: 20}   # Gauss-Markov, scale exp(-el/20deg), urban here
                                           # [code_m 0.25, phase_m 0.0015, tau_s 20]
+                                          # + bursts at the rover (a reflection from a passing vehicle),
+                                          # per satellite, at any elevation, 1 s correlation, a random
+                                          # stream of their own: bursts_per_min [0], burst_s [3],
+                                          # burst_phase_m [0.02], burst_code_m [1.0]
   iono_residual_per_km: 3.0e-4            # rover-only extra ionosphere, fraction of the delay per km of baseline
   tropo_residual_m: 0.0                   # rover-only zenith troposphere error, mapped 1/sin(el) [0]
   receiver_clock_drift: 1.0e-8            # receivers' clock drift bound, s/s [1e-8]

@@ -32,6 +32,8 @@ struct ArcState {
   bool tracked = false, everTracked = false;
   std::vector<long> ambiguity;            // per carrier
   std::vector<double> mpCode, mpPhase;    // unit-variance Gauss-Markov states per carrier
+  double burstLeft = 0.0;                 // s of the current multipath burst (rover)
+  std::vector<double> burstCode, burstPhase;  // its unit-variance states (1 s correlation) per carrier
 };
 
 struct Receiver {
@@ -40,6 +42,7 @@ struct Receiver {
   std::map<char, std::vector<double>> phaseOffset;  // fractional cycles per carrier
   std::map<gnss::SatId, ArcState> arcs;
   std::mt19937_64 rng;
+  std::mt19937_64 burstRng;  // multipath bursts: a stream of their own, the other noise unchanged
 };
 
 struct PendingSlip {
@@ -98,6 +101,7 @@ GnssRunSummary GnssSimulator::run(const std::string& roverPath, const std::strin
     Receiver& rx = receivers[r];
     rx.rover = r == 0;
     rx.rng.seed(streamSeed(sc.seed, kSeedGnssNoise, static_cast<std::uint64_t>(r)));
+    rx.burstRng.seed(streamSeed(sc.seed, kSeedMultipathBursts, static_cast<std::uint64_t>(r)));
     std::mt19937_64 clockRng(streamSeed(sc.seed, kSeedClock, static_cast<std::uint64_t>(r)));
     std::uniform_real_distribution<double> u(-1.0, 1.0);
     rx.clock0 = 1e-4 * u(clockRng);
@@ -166,7 +170,10 @@ GnssRunSummary GnssSimulator::run(const std::string& roverPath, const std::strin
   gnss::RinexObsWriter baseWriter(basePath, baseHeader, "slipguard simulate");
 
   const double mpPhi = std::exp(-dt / g.multipath_tau_s), mpDrive = std::sqrt(1.0 - mpPhi * mpPhi);
+  const double burstPhi = std::exp(-dt / 1.0), burstDrive = std::sqrt(1.0 - burstPhi * burstPhi);
+  const double burstStart = g.multipath_bursts_per_min / 60.0 * dt;  // probability per epoch and satellite
   std::normal_distribution<double> n01(0.0, 1.0);
+  std::uniform_real_distribution<double> u01(0.0, 1.0);
   std::map<gnss::SatId, bool> roverSeen;
 
   for (std::size_t k = 0; k < epochCount; ++k) {
@@ -323,6 +330,19 @@ GnssRunSummary GnssSimulator::run(const std::string& roverPath, const std::strin
         const double clockTerm = kSpeedOfLight * (clock - geo.state.clockBias);
         const double clockRate = kSpeedOfLight * (rx.clockDrift - geo.state.clockDrift);
         const double mpScale = std::exp(-el * constants::kRadToDeg / 20.0);
+        // A multipath burst (rover only; no draws at all when the scenario has none).
+        bool burst = false;
+        if (rx.rover && burstStart > 0.0) {
+          arc.burstCode.resize(carriers.size(), 0.0);
+          arc.burstPhase.resize(carriers.size(), 0.0);
+          if (arc.burstLeft <= 0.0 && u01(rx.burstRng) < burstStart) {
+            arc.burstLeft = g.multipath_burst_s;
+            std::fill(arc.burstCode.begin(), arc.burstCode.end(), 0.0);
+            std::fill(arc.burstPhase.begin(), arc.burstPhase.end(), 0.0);
+          }
+          burst = arc.burstLeft > 0.0;
+          arc.burstLeft -= dt;
+        }
         gnss::SatelliteObservation obs;
         obs.sat = sat;
         for (std::size_t b = 0; b < carriers.size(); ++b) {
@@ -333,10 +353,17 @@ GnssRunSummary GnssSimulator::run(const std::string& roverPath, const std::strin
           const double tgd = geo.eph ? gnss::groupDelay(*geo.eph, code('C', carrier)) : 0.0;
           arc.mpCode[b] = mpPhi * arc.mpCode[b] + mpDrive * n01(rx.rng);
           arc.mpPhase[b] = mpPhi * arc.mpPhase[b] + mpDrive * n01(rx.rng);
+          double burstCodeM = 0.0, burstPhaseM = 0.0;
+          if (burst) {
+            arc.burstCode[b] = burstPhi * arc.burstCode[b] + burstDrive * n01(rx.burstRng);
+            arc.burstPhase[b] = burstPhi * arc.burstPhase[b] + burstDrive * n01(rx.burstRng);
+            burstCodeM = g.multipath_burst_code_m * arc.burstCode[b];
+            burstPhaseM = g.multipath_burst_phase_m * arc.burstPhase[b];
+          }
           const double pseudorange = geo.range + clockTerm + iono + tropo + kSpeedOfLight * tgd +
-                                     g.multipath_code_m * mpScale * arc.mpCode[b] + g.code_sigma_m / sinEl * n01(rx.rng);
+                                     g.multipath_code_m * mpScale * arc.mpCode[b] + burstCodeM + g.code_sigma_m / sinEl * n01(rx.rng);
           const double phaseMetres = geo.range + clockTerm - iono + tropo + g.multipath_phase_m * mpScale * arc.mpPhase[b] +
-                                     g.phase_sigma_m / sinEl * n01(rx.rng);
+                                     burstPhaseM + g.phase_sigma_m / sinEl * n01(rx.rng);
           const double phase = phaseMetres / lambda + static_cast<double>(arc.ambiguity[b]) + rx.phaseOffset[sys][b];
           const double doppler = -(geo.rangeRate + clockRate) / lambda + g.doppler_sigma_hz / sinEl * n01(rx.rng);
           const double snr = 30.0 + 20.0 * std::sin(el) - 1.5 * static_cast<double>(b) + 0.3 * n01(rx.rng);

@@ -280,7 +280,13 @@ void parseGnss(const YAML::Node& n, GnssSpec& g, bool& enabled, const std::strin
   g.doppler_sigma_hz = optDouble(n, "doppler_sigma_hz", g.doppler_sigma_hz, file);
   if (n["multipath"]) {
     const YAML::Node m = n["multipath"];
-    checkKeys(m, {"code_m", "phase_m", "tau_s"}, "gnss.multipath", file);
+    checkKeys(m, {"code_m", "phase_m", "tau_s", "bursts_per_min", "burst_s", "burst_phase_m", "burst_code_m"}, "gnss.multipath", file);
+    g.multipath_bursts_per_min = optDouble(m, "bursts_per_min", g.multipath_bursts_per_min, file);
+    g.multipath_burst_s = optDouble(m, "burst_s", g.multipath_burst_s, file);
+    g.multipath_burst_phase_m = optDouble(m, "burst_phase_m", g.multipath_burst_phase_m, file);
+    g.multipath_burst_code_m = optDouble(m, "burst_code_m", g.multipath_burst_code_m, file);
+    for (double v : {g.multipath_bursts_per_min, g.multipath_burst_s, g.multipath_burst_phase_m, g.multipath_burst_code_m})
+      if (v < 0.0) throw Error("gnss.multipath: burst rate, length and sizes must be >= 0", file, lineOf(m));
     g.multipath_code_m = optDouble(m, "code_m", g.multipath_code_m, file);
     g.multipath_phase_m = optDouble(m, "phase_m", g.multipath_phase_m, file);
     g.multipath_tau_s = optDouble(m, "tau_s", g.multipath_tau_s, file);

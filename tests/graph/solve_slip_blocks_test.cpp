@@ -62,5 +62,42 @@ TEST(SolveSlipBlocks, TwoHertzTunnelDriveBatchRepairsAtLeastAsManyAsTheWindow) {
   EXPECT_NEAR(floatErrorRms["batch_gnss"], 1.01, 0.1);
 }
 
+// The same drive with urban multipath bursts (data/sim_drive_2hz_bursts.yaml: one per satellite
+// and minute, 3 s, 3 cm carrier, 1.5 m code). The bursts break many arcs (the residual steps and
+// pre-screens take them for slips) and bias the jumps, so fewer validate; the batch falls behind
+// the window here, which the integrity issue asks to close. What must hold already: no wrong
+// integer and no wrong fix. Measured (36 injected slips on observed carriers, all detected):
+// batch with the cluster 20 repaired exactly, 280 arcs broken where nothing slipped, 93.0 %
+// fixed; GNSS-only 26, 210, 74.8 %; window 30, 97, 93.2 %; every fixed DD right (234 / 130 / 368).
+TEST(SolveSlipBlocks, MultipathBurstsLeaveNoWrongIntegerAndAreMeasured) {
+  const std::string sim = testSubfolder("sim");
+  sim::runSimulation(sim::loadScenario(std::string(SLIPGUARD_SOURCE_DIR) + "/data/sim_drive_2hz_bursts.yaml"), sim);
+  const std::string inputs = "rover: " + sim + "/rover.obs\nbase: " + sim + "/base.obs\nnav: [" + sim +
+                             "/brdc.nav]\nbase_position: header\nsystems: [G, E, C]\n";
+  const std::string imu = "imu: " + sim + "/imu.csv\ncluster: " + sim + "/cluster.yaml\n";
+  const auto truth = io::readTruthCsv(sim + "/truth.csv");
+  const io::AmbiguityTruthTable integers(io::readAmbiguitiesTruthCsv(sim + "/ambiguities_truth.csv"));
+  struct Run {
+    std::string name, yaml;
+    std::size_t minRepaired;
+    double minFix;
+  };
+  for (const Run& r : {Run{"batch_cluster", inputs + imu, 18, 0.91}, Run{"batch_gnss", inputs, 24, 0.73},
+                       Run{"window_cluster", inputs + imu + "mode: window\n", 28, 0.91}}) {
+    const auto config = solveYaml(r.yaml, r.name);
+    const io::SlipScore s = slipScoreOf(config, sim + "/slips_truth.csv");
+    const io::AccuracyScore a = scoreAgainstTruth(solutionOf(config), truth);
+    const auto rows = io::readAmbiguitiesCsv(config.outputDir + "/ambiguities.csv");
+    const io::AmbiguityScore dd = io::scoreFixedDds(
+        rows, io::simulatedDdTruth(integers, io::commonShifts(io::readSlipsCsv(config.outputDir + "/slips.csv"), integers, rows)));
+    std::cout << r.name << " (bursts): " << describe(s) << "; fix " << 100.0 * a.fixRate << " %, wrong " << 100.0 * a.wrongFixRate
+              << " %; fixed DDs " << dd.fixedDd << ", wrong " << dd.wrong << "\n";
+    EXPECT_EQ(dd.wrong, 0u) << r.name;
+    EXPECT_EQ(a.wrongFixRate, 0.0) << r.name;
+    EXPECT_GE(s.repairedExact, r.minRepaired) << r.name;
+    EXPECT_GE(a.fixRate, r.minFix) << r.name;
+  }
+}
+
 }  // namespace
 }  // namespace slipguard::test

@@ -83,6 +83,14 @@ struct GnssSpec {
   double multipath_code_m = 0.25;   // 1-sigma at low elevation, shrinking with sin(el)
   double multipath_phase_m = 0.0015;
   double multipath_tau_s = 20.0;
+  // Urban multipath bursts at the rover (a reflection from a passing vehicle or a facade): per
+  // satellite, bursts start at this rate and last burst_s, adding a Gauss-Markov error (1 s
+  // correlation) of these 1-sigma sizes at any elevation (a random stream of their own: the other
+  // noise is the same with and without them). 0: none.
+  double multipath_bursts_per_min = 0.0;
+  double multipath_burst_s = 3.0;
+  double multipath_burst_phase_m = 0.02;
+  double multipath_burst_code_m = 1.0;
   double iono_residual_per_km = 2e-6;  // fraction of the ionospheric delay per km of baseline... see sim
   double tropo_residual_m = 0.0;        // zenith wet residual, applied rover-only
   double receiver_clock_drift = 1e-8;   // s/s (rover and base start with different offsets)

@@ -16,6 +16,7 @@ enum SeedPurpose : std::uint64_t {
   kSeedSlips = 5,
   kSeedClock = 6,
   kSeedAmbiguity = 7,
+  kSeedMultipathBursts = 8,
 };
 
 }  // namespace slipguard::sim
