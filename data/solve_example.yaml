@@ -8,6 +8,9 @@ nav: [../demo_out/sim/brdc.nav]          # one or more broadcast navigation file
 base_position: header                    # the base file's APPROX POSITION XYZ (the simulator's is the
                                          #   true point); or base_position_ecef: [x, y, z] (m) or
                                          #   base_position_llh: [lat_deg, lon_deg, h_m]: one is required.
+# antex: igs14.atx                       # ANTEX 1.4: receiver PCO / PCV per frequency at both ends
+# rover_antenna: "JAVRINGANT_DM   NONE"  # overrides the rover header's ANT # / TYPE (needs antex)
+# base_antenna: "TRM59800.00     SCIS"   # the same for the base
                                          #   Checked against the base's own single-point solution over
                                          #   its first 10 epochs: more than 30 m apart stops the solve.
 imu: ../demo_out/sim/imu.csv             # IMU cluster log (raw counts); with cluster: the solve

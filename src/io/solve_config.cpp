@@ -67,7 +67,7 @@ SolveConfig readSolveConfig(const std::string& path) {
   const YAML::Node root = loadYamlFile(path);
   if (!root.IsMap()) throw Error("expected a YAML map of keys (rover, base, nav, ...)", path);
   static const std::set<std::string> known{
-      "rover", "base", "nav", "base_position", "base_position_ecef", "base_position_llh", "imu", "cluster", "imu_select", "imu_noise", "mode",
+      "rover", "base", "nav", "base_position", "base_position_ecef", "base_position_llh", "antex", "rover_antenna", "base_antenna", "imu", "cluster", "imu_select", "imu_noise", "mode",
       "window_s", "systems", "frequencies", "elevation_mask_deg", "output_dir", "code_sigma_m", "carrier_sigma_m",
       "doppler_sigma_mps", "motion_q_horizontal", "motion_q_vertical", "max_gap_s", "ratio_threshold",
       "min_success_rate", "min_fixed_ambiguities", "min_fixed_per_epoch", "max_fixed_sigma_m", "max_iterations",
@@ -84,6 +84,17 @@ SolveConfig readSolveConfig(const std::string& path) {
   c.rover = c.roverFiles.front();
   c.base = c.baseFiles.front();
   c.nav = inputFiles(root, "nav", path, "broadcast navigation file or list of files");
+
+  if (root["antex"]) c.antex = inputFile(root, "antex", path);
+  for (const auto& [key, field] : {std::pair{"rover_antenna", &c.roverAntenna}, std::pair{"base_antenna", &c.baseAntenna}}) {
+    if (!root[key]) continue;
+    *field = yamlString(root, key, path);
+    if (field->find_first_not_of(" \t") == std::string::npos)
+      throw Error(std::string("'") + key + "': give the antenna as \"TYPE RADOME\" (as in ANT # / TYPE)", path,
+                  lineOf(root[key]));
+  }
+  if ((!c.roverAntenna.empty() || !c.baseAntenna.empty()) && c.antex.empty())
+    throw Error("rover_antenna / base_antenna need an antex: file to look the antenna up in", path);
 
   const int basePositionKeys = (root["base_position"] ? 1 : 0) + (root["base_position_ecef"] ? 1 : 0) + (root["base_position_llh"] ? 1 : 0);
   if (basePositionKeys > 1)

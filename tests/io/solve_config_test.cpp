@@ -99,6 +99,24 @@ TEST(SolveConfig, ImuKeys) {
   EXPECT_THROW(readSolveConfig(dir + "/solve.yaml"), Error);
 }
 
+// Antennas: antex relative to the config and existing; the overrides need it and a non-blank name.
+TEST(SolveConfig, AntennaKeys) {
+  const std::string files = "rover: rover.obs\nbase: base.obs\nnav: brdc.nav\nbase_position: header\n";
+  const std::string dir = setup(files + "antex: brdc.nav\nrover_antenna: \"JAVRINGANT_DM   NONE\"\nbase_antenna: TRM59800.00\n");
+  const SolveConfig c = readSolveConfig(dir + "/solve.yaml");
+  EXPECT_EQ(std::filesystem::path(c.antex), std::filesystem::path(dir) / "brdc.nav");
+  EXPECT_EQ(c.roverAntenna, "JAVRINGANT_DM   NONE");
+  EXPECT_EQ(c.baseAntenna, "TRM59800.00");
+  const SolveConfig none = readSolveConfig(setup(files) + "/solve.yaml");
+  EXPECT_TRUE(none.antex.empty());
+  EXPECT_TRUE(none.roverAntenna.empty());
+  EXPECT_NE(errorOf(files + "antex: igs.atx\n").find("file not found"), std::string::npos);
+  EXPECT_NE(errorOf(files + "rover_antenna: LEIAR25\n").find("need an antex"), std::string::npos);
+  const std::string blank = errorOf(files + "antex: brdc.nav\nbase_antenna: \"  \"\n");
+  EXPECT_NE(blank.find("'base_antenna'"), std::string::npos) << blank;
+  EXPECT_NE(blank.find("solve.yaml:6"), std::string::npos) << blank;
+}
+
 TEST(SolveConfig, BadInputNamesFileLineAndKey) {
   const std::string base = "rover: rover.obs\nbase: base.obs\nnav: brdc.nav\n";
   const std::string withBase = base + "base_position: header\n";

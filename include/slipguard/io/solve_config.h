@@ -28,6 +28,11 @@ struct SolveConfig {
   /// roverFiles, or {rover} where only that is set.
   std::vector<std::string> roverPaths() const { return roverFiles.empty() ? std::vector<std::string>{rover} : roverFiles; }
   std::vector<std::string> basePaths() const { return baseFiles.empty() ? std::vector<std::string>{base} : baseFiles; }
+  // Antennas (ANTEX 1.4): receiver PCO / PCV for rover and base from `antex` (empty: none); the
+  // antenna "TYPE RADOME" from the RINEX header's ANT # / TYPE unless rover_antenna / base_antenna
+  // give one.
+  std::string antex;
+  std::string roverAntenna, baseAntenna;  // empty: the header's
   std::string imu, cluster;                         // empty: GNSS-only
   std::vector<int> imuSelect;                       // empty: every IMU of the cluster
   std::string imuNoise;  // noise model YAML (`fuse --noise`); empty: from the log's static stretches
