@@ -99,6 +99,8 @@ gnss:
   iono_residual_per_km: 3.0e-4            # rover-only extra ionosphere, fraction of the delay per km of baseline
   tropo_residual_m: 0.0                   # rover-only zenith troposphere error, mapped 1/sin(el) [0]
   receiver_clock_drift: 1.0e-8            # receivers' clock drift bound, s/s [1e-8]
+  # rover_pco_enu_m: [0, 0, 0.10]         # antenna phase-centre offset east/north/up from the ARP [0 0 0]
+  # base_pco_enu_m: [0, 0, 0]             # the same at the base (solve with an antex: that has them)
 
 # Outages at the rover: all satellites, or those below an elevation in an azimuth sector
 # (from -> to clockwise, degrees). A satellite that returns has new ambiguities and LLI set.

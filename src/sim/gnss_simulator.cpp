@@ -229,6 +229,13 @@ GnssRunSummary GnssSimulator::run(const std::string& roverPath, const std::strin
         geo.rangeRate = los.dot(vs - vel) / (1.0 + los.dot(vs) / kSpeedOfLight) +
                         constants::kEarthRotationRate / kSpeedOfLight *
                             (vs.x() * pos.y() + xs.x() * vel.y() - vs.y() * pos.x() - xs.y() * vel.x());
+        // The antenna's phase centre at ARP + PCO: the range shortens by PCO . e (ENU; ANTEX 1.4
+        // section 3 without PCV).
+        const Eigen::Vector3d& pco = rx.rover ? g.rover_pco_enu_m : g.base_pco_enu_m;
+        if (!pco.isZero()) {
+          const double el = geo.azel.elevation, az = geo.azel.azimuth;
+          geo.range -= pco.dot(Eigen::Vector3d(std::cos(el) * std::sin(az), std::cos(el) * std::cos(az), std::sin(el)));
+        }
         visible.emplace_back(sat, geo);
       }
 

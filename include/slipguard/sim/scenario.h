@@ -86,6 +86,9 @@ struct GnssSpec {
   double iono_residual_per_km = 2e-6;  // fraction of the ionospheric delay per km of baseline... see sim
   double tropo_residual_m = 0.0;        // zenith wet residual, applied rover-only
   double receiver_clock_drift = 1e-8;   // s/s (rover and base start with different offsets)
+  // A phase-centre offset of each receiver's antenna (east, north, up from the simulated point,
+  // which stays the ARP): code and carrier are to ARP + PCO (to first order, range - PCO . e).
+  Eigen::Vector3d rover_pco_enu_m = Eigen::Vector3d::Zero(), base_pco_enu_m = Eigen::Vector3d::Zero();
 };
 
 struct Scenario {
