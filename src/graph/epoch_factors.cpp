@@ -22,9 +22,12 @@ using gnss::DdObservable;
 
 // DD of the model terms that do not depend on the rover position: the base ranges (range
 // rates) and the troposphere difference, as the factors' baseTerm.
-double baseTermOf(const SatelliteGeometry& s, const SatelliteGeometry& r, DdObservable observable) {
-  if (observable == DdObservable::Doppler) return s.baseRangeRate - r.baseRangeRate;
-  const double model = (s.roverTroposphere - s.baseTroposphere) - (r.roverTroposphere - r.baseTroposphere);
+// With antennas, the DD of the phase-centre corrections (rover - base) of the set's band too.
+double baseTermOf(const SatelliteGeometry& s, const SatelliteGeometry& r, const gnss::DoubleDifferenceSet& set) {
+  if (set.observable == DdObservable::Doppler) return s.baseRangeRate - r.baseRangeRate;
+  const std::size_t band = static_cast<std::size_t>(set.band - '0') % s.antennaRange.size();
+  const double model = (s.roverTroposphere - s.baseTroposphere) - (r.roverTroposphere - r.baseTroposphere) +
+                       (s.antennaRange[band] - r.antennaRange[band]);
   return (s.baseRange - r.baseRange) - model;
 }
 
@@ -51,7 +54,7 @@ std::vector<FactorRecord> addGnssEpochFactors(ceres::Problem& problem, const Ses
       sats.refVelocity = refGeometry->second.roverSatVelocity;
       const double observed = set.metres(ii);
       const double sigma = std::sqrt(set.covarianceMetres(ii, ii));
-      const double baseTerm = baseTermOf(geometry->second, refGeometry->second, set.observable);
+      const double baseTerm = baseTermOf(geometry->second, refGeometry->second, set);
       FactorRecord record;
       record.epoch = k;
       record.sat = set.sats[i];

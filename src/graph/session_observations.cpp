@@ -13,6 +13,7 @@
 #include "slipguard/gnss/melbourne_wubbena_screen.h"
 #include "slipguard/gnss/rinex_nav.h"
 #include "slipguard/gnss/rinex_obs_reader.h"
+#include "slipguard/graph/session_antennas.h"
 
 #include <algorithm>
 #include <cmath>
@@ -236,6 +237,7 @@ struct SessionReader::State {
   bool anyEphemeris = false, anyCommonSatellite = false;
   std::vector<Eigen::Vector3d> baseSpp;  // the base's own SPP fixes, until checked
   bool baseChecked = false;
+  std::optional<SessionAntennas> antennas;  // config antex:; absent without
 };
 
 // Median per axis of the base's SPP fixes.
@@ -307,6 +309,14 @@ SessionReader::SessionReader(const io::SolveConfig& config, WarningLog& warnings
   s.dopplerScreen.emplace(dopplerOptions);
 
   s.baseGeodetic = ecefToGeodetic(session_.basePosition);
+  session_.baseArp = antennaReferencePoint(session_.basePosition, s.base.header());
+  if (!config.antex.empty()) {
+    s.antennas.emplace(config, s.rover.header(), s.base.header(), warnings);
+    session_.roverAntenna = s.antennas->rover().name();
+    session_.baseAntenna = s.antennas->base().name();
+    if (s.antennas->rover().found()) session_.roverAntennaUsed = s.antennas->rover().antenna()->name();
+    if (s.antennas->base().found()) session_.baseAntennaUsed = s.antennas->base().antenna()->name();
+  }
   s.pairs.emplace(s.rover, s.base, ddOptions.timeTolerance);
   // A base slower than the rover (a CORS every 5-30 s): the rover epochs between its epochs get
   // the base's observations interpolated (gnss/base_interpolation.h), so every rover epoch is
@@ -375,9 +385,12 @@ bool SessionReader::next(SessionEpoch& out) {
       g.roverSat = roverState->position;
       g.roverSatVelocity = roverState->velocity;
       const Eigen::Vector3d zero = Eigen::Vector3d::Zero();
-      g.baseRange = factors::sagnacRange(baseState->position, session.basePosition.data());
+      g.baseRange = factors::sagnacRange(baseState->position, session.baseArp.data());
       g.baseRangeRate = factors::sagnacRangeRate(baseState->position, baseState->velocity,
-                                                 session.basePosition.data(), zero.data());
+                                                 session.baseArp.data(), zero.data());
+      if (s.antennas)
+        s.antennas->apply(sat.sat.system, session.bands.at(sat.sat.systemChar()), epoch.sppPosition,
+                          roverState->position, session.baseArp, baseState->position, g);
       g.elevation = azimuthElevation(epoch.sppPosition, roverState->position).elevation;
       const double baseElevation = azimuthElevation(session.basePosition, baseState->position).elevation;
       g.roverTroposphere = gnss::saastamoinenDelay(roverGeodetic, g.elevation);

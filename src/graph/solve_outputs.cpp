@@ -183,6 +183,16 @@ io::JsonObject basePositionSummary(const Session& session) {
   return j;
 }
 
+io::JsonObject antennaSummary(const Session& session, const io::SolveConfig& config) {
+  io::JsonObject j;
+  j.add("antex", config.antex)
+      .add("rover", session.roverAntenna)
+      .add("rover_used", session.roverAntennaUsed)
+      .add("base", session.baseAntenna)
+      .add("base_used", session.baseAntennaUsed);
+  return j;
+}
+
 io::JsonObject solveSummary(const Session& session, const SessionProblem& problem, const SmootherResult& result,
                             const io::SolveConfig& config, const SolveTimings& timings, const WarningLog& warnings) {
   const EpochCounts counts = countEpochs(result.epochs);
@@ -304,6 +314,7 @@ io::JsonObject solveSummary(const Session& session, const SessionProblem& proble
                      .add("heading_observed_at_alignment", a.headingObserved)
                      .add("repreintegrated", result.repreintegrated));
   }
+  if (!config.antex.empty()) j.add("antennas", antennaSummary(session, config));
   return j;
 }
 

@@ -371,6 +371,7 @@ SolveRunReport runWindowSolve(const io::SolveConfig& config, WarningLog& warning
                           .add("imu_stream_s", imuStreamSeconds)
                           .add("total_s", since(start)))
       .add("warnings", warningCounts);
+  if (!config.antex.empty()) j.add("antennas", antennaSummary(session, config));
   summaryFile.stream() << j.str() << "\n";
   headGuard.keep = true;
   laggedFile.commit();

@@ -24,6 +24,7 @@
 
 #include <Eigen/Core>
 
+#include <array>
 #include <limits>
 #include <map>
 #include <memory>
@@ -41,6 +42,10 @@ struct SatelliteGeometry {
   double baseRangeRate = 0;   // m/s, the base standing still
   double roverTroposphere = 0, baseTroposphere = 0;  // m, slant Saastamoinen
   double elevation = 0;       // rad, at the rover
+  // Antennas (antex: in the config; zero without): per RINEX band digit, the range the rover's
+  // phase centre adds to the range from its ARP minus the same at the base (-PCO . e + PCV each,
+  // gnss/receiver_antennas.h; the rover's line of sight from its SPP position).
+  std::array<double, 10> antennaRange{};
 };
 
 /// A pre-screen that flagged a carrier as slipped: its test statistic and threshold (same units).
@@ -90,6 +95,14 @@ struct SessionEpoch {
 struct Session {
   Eigen::Vector3d basePosition = Eigen::Vector3d::Zero();
   std::string basePositionSource;  // "config" or "header" (base_position: header)
+  // The base's ARP: basePosition (the marker) + the base header's ANTENNA: DELTA H/E/N, rotated
+  // to ECEF there; the base's modelled ranges start from it. The rover's states are its ARP (its
+  // DELTA H/E/N is not applied: the .pos is the ARP, as RTKLIB's with antenna corrections).
+  Eigen::Vector3d baseArp = Eigen::Vector3d::Zero();
+  // Antennas (config antex:; empty without): "TYPE RADOME" of each end as asked for (the header's
+  // or the config's) and the ANTEX entry used.
+  std::string roverAntenna, baseAntenna;
+  std::string roverAntennaUsed, baseAntennaUsed;  // the file's entry ("TYPE NONE" after a radome fallback; "" if none)
   // The base's own single-point solution (the median of its first kBaseSppEpochs valid ones)
   // and its distance from basePosition, checked against kMaxBaseSppOffsetM.
   Eigen::Vector3d baseSpp = Eigen::Vector3d::Zero();

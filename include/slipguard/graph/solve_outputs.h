@@ -37,6 +37,9 @@ void writeAmbiguitiesCsv(std::ostream& out, const SessionProblem& problem, const
 /// summary.json's `base_position`: the position used, where it came from (config or header) and
 /// its distance from the base's own single-point solution (SessionReader's check).
 io::JsonObject basePositionSummary(const Session& session);
+/// summary.json "antennas" (written only with antex: in the config): the ANTEX file, each end's
+/// antenna as asked for and the file's entry used ("" where none: no correction at that end).
+io::JsonObject antennaSummary(const Session& session, const io::SolveConfig& config);
 
 io::JsonObject solveSummary(const Session& session, const SessionProblem& problem, const SmootherResult& result,
                             const io::SolveConfig& config, const SolveTimings& timings, const WarningLog& warnings);
