@@ -46,7 +46,7 @@ ObservationEpoch interpolateBaseEpoch(const ObservationEpoch& before, const Obse
     s.sat = b.sat;
     for (const auto& [code, v1] : b.values) {
       const ObservationValue* v0 = a->find(code);
-      if (!v0 || !v1.valid()) continue;
+      if (!v0 || !v0->valid() || !v1.valid()) continue;
       ObservationValue v;
       v.ssi = static_cast<std::uint8_t>(std::lround((1 - w) * v0->ssi + w * v1.ssi));
       v.lli = static_cast<std::uint8_t>((v0->lli | v1.lli) & 2);
@@ -54,6 +54,7 @@ ObservationEpoch interpolateBaseEpoch(const ObservationEpoch& before, const Obse
         case 'C': v.value = (1 - w) * (v0->value - *g0) + w * (v1.value - *g1) + *g; break;
         case 'L': {
           if (v1.lli & 1) continue;  // a slip between the two base epochs
+          if ((v0->lli ^ v1.lli) & 2) continue;
           const double f = carrierFrequency(b.sat.system, code);
           if (!(f > 0)) continue;
           const double lambda = constants::kSpeedOfLight / f;

@@ -10,6 +10,7 @@
 #include <limits>
 #include <cmath>
 #include <map>
+#include <set>
 #include <numeric>
 
 namespace slipguard::graph {
@@ -128,39 +129,50 @@ AmbiguityFixing resolveBatchAmbiguities(SessionProblem& problem, const gnss::Amb
     }
     const Eigen::MatrixXd Q = D * Qsd * D.transpose();
     for (Eigen::Index k = 0; k < m; ++k) dds[static_cast<std::size_t>(k)].sigma = std::sqrt(Q(k, k));
-    gnss::WideLaneFirstResolution r;
-    try {
-      r = gnss::resolveWideLaneFirst(a, Q, wideLanePairs(dds, arcs, problem.session().bands), options);
-    } catch (const Error& e) {
-      // A covariance LAMBDA refuses (not symmetric or not positive definite to its checks):
-      // the block stays float, with the reason in summary.json.
-      reasons.insert(std::string("integer resolution refused the DD covariance: ") + e.what());
-      r = gnss::WideLaneFirstResolution{};
-    }
+    // LAMBDA over the DDs of `keep` (indices into the block), its indices mapped back.
+    auto resolve = [&](const std::vector<Eigen::Index>& keep) {
+      const Eigen::Index n = static_cast<Eigen::Index>(keep.size());
+      Eigen::VectorXd as(n);
+      Eigen::MatrixXd Qs(n, n);
+      std::vector<DdAmbiguity> ds;
+      for (Eigen::Index x = 0; x < n; ++x) {
+        as(x) = a(keep[static_cast<std::size_t>(x)]);
+        ds.push_back(dds[static_cast<std::size_t>(keep[static_cast<std::size_t>(x)])]);
+        for (Eigen::Index y = 0; y < n; ++y) Qs(x, y) = Q(keep[static_cast<std::size_t>(x)], keep[static_cast<std::size_t>(y)]);
+      }
+      gnss::WideLaneFirstResolution res;
+      try {
+        res = gnss::resolveWideLaneFirst(as, Qs, wideLanePairs(ds, arcs, problem.session().bands), options);
+      } catch (const Error& e) {
+        // A covariance LAMBDA refuses (not symmetric or not positive definite to its checks):
+        // the block stays float, with the reason in summary.json.
+        reasons.insert(std::string("integer resolution refused the DD covariance: ") + e.what());
+        res = gnss::WideLaneFirstResolution{};
+      }
+      for (int& ix : res.final.fixedIndices) ix = static_cast<int>(keep[static_cast<std::size_t>(ix)]);
+      return res;
+    };
+    std::vector<Eigen::Index> keep(static_cast<std::size_t>(m));
+    std::iota(keep.begin(), keep.end(), Eigen::Index{0});
+    gnss::WideLaneFirstResolution r = resolve(keep);
     out.wideLanesFixed += r.wideLanesFixed;
     if (!r.final.reason.empty()) reasons.insert(r.final.reason);
-    if (r.final.fixed) {
-      // The float-vs-integer test (FixModelTest): what fails it is not fixed.
-      gnss::AmbiguityResolution kept = r.final;
-      kept.fixedIndices.clear();
-      std::vector<double> integers;
+    // The float-vs-integer test (FixModelTest). The DDs that fail it leave the block and LAMBDA
+    // decides the rest again, with its own ratio and success rate (the first decision's other
+    // integers were chosen jointly with the failing ones), until a decision passes or none is left.
+    for (int attempt = 0; r.final.fixed && attempt < 4; ++attempt) {
+      std::set<Eigen::Index> failing;
       for (std::size_t j = 0; j < r.final.fixedIndices.size(); ++j) {
         const Eigen::Index ix = r.final.fixedIndices[j];
-        const double z = r.final.integers(static_cast<Eigen::Index>(j));
         const double scale = std::sqrt(Q(ix, ix) + modelTest.sigmaFloor * modelTest.sigmaFloor);
-        if (std::abs(a(ix) - z) > zLimit * scale) {
-          ++out.failingModelTest;
-          continue;
-        }
-        kept.fixedIndices.push_back(r.final.fixedIndices[j]);
-        integers.push_back(z);
+        if (std::abs(a(ix) - r.final.integers(static_cast<Eigen::Index>(j))) > zLimit * scale) failing.insert(ix);
       }
-      kept.integers = Eigen::Map<const Eigen::VectorXd>(integers.data(), static_cast<Eigen::Index>(integers.size()));
-      if (kept.fixedIndices.size() < r.final.fixedIndices.size())
-        reasons.insert("fixed DDs whose float is more than " + std::to_string(zLimit).substr(0, 4) +
-                       " sigmas from the integer left float");
-      kept.fixed = !kept.fixedIndices.empty();
-      r.final = kept;
+      if (failing.empty()) break;
+      out.failingModelTest += static_cast<int>(failing.size());
+      reasons.insert("fixed DDs whose floats lie more than " + std::to_string(zLimit).substr(0, 4) +
+                     " sigmas from their integers left float, the rest decided again");
+      keep.erase(std::remove_if(keep.begin(), keep.end(), [&](Eigen::Index ix) { return failing.count(ix) > 0; }), keep.end());
+      r = keep.empty() || attempt == 3 ? gnss::WideLaneFirstResolution{} : resolve(keep);
     }
     if (r.final.fixed) {
       out.ratio = out.fixed ? std::min(out.ratio, r.final.ratio) : r.final.ratio;

@@ -44,6 +44,23 @@ std::vector<std::pair<FactorId, double>> footprintRises(const CarrierCosts& befo
   return out;
 }
 
+// The mean rise per factor not yet blamed, over the whole footprint or, where it splits, over
+// the side that rose more per factor (whichever is largest).
+double largestMeanRise(const std::vector<std::pair<FactorId, double>>& rises, int split, const std::set<FactorId>& blamed) {
+  double sum[3] = {0, 0, 0};
+  int count[3] = {0, 0, 0};
+  for (const auto& [id, r] : rises) {
+    if (blamed.count(id)) continue;
+    const int side = split < 0 ? 0 : id.first < split ? 1 : 2;
+    sum[0] += r, ++count[0];
+    if (side > 0) sum[side] += r, ++count[side];
+  }
+  double best = 0;
+  for (int k = 0; k < 3; ++k)
+    if (count[k] > 0) best = std::max(best, sum[k] / count[k]);
+  return best;
+}
+
 }  // namespace
 
 double attributedRise(const CarrierCosts& before, const CarrierCosts& after, const std::vector<CostFootprint>& footprints) {
@@ -65,7 +82,7 @@ std::vector<std::size_t> findCulprits(const CarrierCosts& before, const CarrierC
     double sum = 0;
     for (const auto& [id, r] : rises.back()) sum += r;
     excess.push_back(sum - allowed[i]);
-    concentration.push_back(rises.back().empty() ? 0.0 : sum / static_cast<double>(rises.back().size()));
+    concentration.push_back(largestMeanRise(rises.back(), footprints[i].splitEpoch, {}));
     if (excess.back() > 0) order.push_back(i);
   }
   // Most concentrated first: a wrong integer raises each factor of its own arc by tens of
@@ -75,10 +92,9 @@ std::vector<std::size_t> findCulprits(const CarrierCosts& before, const CarrierC
   std::vector<std::size_t> culprits;
   for (const std::size_t i : order) {
     double own = 0;
-    int count = 0;
     for (const auto& [id, r] : rises[i])
-      if (!blamed.count(id)) own += r, ++count;
-    if (own <= allowed[i] || own < kMinMeanRise * count) continue;
+      if (!blamed.count(id)) own += r;
+    if (own <= allowed[i] || largestMeanRise(rises[i], footprints[i].splitEpoch, blamed) < kMinMeanRise) continue;
     culprits.push_back(i);
     for (const auto& [id, r] : rises[i]) blamed.insert(id);
   }

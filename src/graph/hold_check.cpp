@@ -39,6 +39,7 @@ HoldCheckResult checkHolds(SessionProblem& problem, AmbiguityFixing& fixing, con
     solve("fixed_released_" + std::to_string(round + 1));
     if (round + 1 >= options.maxRounds) break;  // the last release is solved, not checked again
   }
+  if (result.released > 0) result.costRise = totalCost(problem) - floatCost;  // of the final solve
   return result;
 }
 

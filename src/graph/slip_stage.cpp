@@ -94,7 +94,7 @@ std::vector<ArcBreak> arcBreaks(const SessionProblem& problem,
     ArcBreak b;
     b.before = before.id;
     b.after = arc.id;
-    b.footprint = CostFootprint{arc.sat, arc.code, before.firstEpoch, arc.lastEpoch};
+    b.footprint = CostFootprint{arc.sat, arc.code, before.firstEpoch, arc.lastEpoch, arc.firstEpoch};
     b.afterFirst = arc.firstEpoch;
     b.afterLast = arc.lastEpoch;
     const double gap = states[static_cast<std::size_t>(arc.firstEpoch)].time - states[static_cast<std::size_t>(before.lastEpoch)].time;

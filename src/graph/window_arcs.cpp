@@ -194,8 +194,8 @@ void WindowSmoother::decidePendingSlips(const Linearization& lin) {
     if (options_.repairHook) options_.repairHook(p.arc, p.previous, *integer);
     addHold(p.arc, p.previous, *integer);
     holds_.back().slip = p.slip;
-    join(p.arc, p.previous, static_cast<long long>(*integer));
-    slip.decision.repairedCycles = static_cast<long long>(*integer);
+    join(p.arc, p.previous, std::llround(*integer));
+    slip.decision.repairedCycles = std::llround(*integer);
     slip.decision.status = *integer == 0.0 ? "rejected" : "repaired";  // 0: no slip, the arc goes on
     slip.repairLatencyEpochs = headIndex - slip.epochIndex;
   };
@@ -217,27 +217,38 @@ void WindowSmoother::decidePendingSlips(const Linearization& lin) {
       jumps.push_back(ArcJump{p.previous, p.arc, jumpOf(p), std::sqrt(std::max(0.0, C(i, i))), std::nullopt});
     }
     // Both sides held (after a whole-sky outage the new arcs are fixed a few epochs on, the old
-    // ones were before it): the jumps are determined to ~2e-3 cycles and C may be singular,
-    // which LAMBDA refuses; the model test alone decides them (within its bound of an integer).
-    const bool held = C.diagonal().maxCoeff() < kHeldVariance;
+    // ones were before it): such a jump is determined to ~2e-3 cycles and C singular there, which
+    // LAMBDA refuses; the model test alone decides it (within its bound of an integer). The
+    // others go to LAMBDA jointly, in a covariance of their own.
     const double zModel = std::sqrt(chiSquareUpperQuantile(1, options_.slipModelFalseAlarm));
+    std::vector<std::size_t> lambdaRows;
+    for (std::size_t i = 0; i < jumps.size(); ++i)
+      if (C(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(i)) >= kHeldVariance) lambdaRows.push_back(i);
     bool refused = false;
-    if (!held) {
-      const ArcJumpValidation v = resolveArcJumps(jumps, C, arcs_, bands_, options_.slipValidation, options_.slipRepairMaxSigma,
+    if (!lambdaRows.empty()) {
+      std::vector<ArcJump> sub;
+      Eigen::MatrixXd Cs(static_cast<Eigen::Index>(lambdaRows.size()), static_cast<Eigen::Index>(lambdaRows.size()));
+      for (std::size_t x = 0; x < lambdaRows.size(); ++x) {
+        sub.push_back(jumps[lambdaRows[x]]);
+        for (std::size_t y = 0; y < lambdaRows.size(); ++y)
+          Cs(static_cast<Eigen::Index>(x), static_cast<Eigen::Index>(y)) =
+              C(static_cast<Eigen::Index>(lambdaRows[x]), static_cast<Eigen::Index>(lambdaRows[y]));
+      }
+      const ArcJumpValidation v = resolveArcJumps(sub, Cs, arcs_, bands_, options_.slipValidation, options_.slipRepairMaxSigma,
                                                   options_.slipModelFalseAlarm, options_.slipJumpSigmaFloor);
       refused = v.reason.find("refused") != std::string::npos;  // a covariance LAMBDA refuses: wait an epoch
+      for (std::size_t x = 0; x < lambdaRows.size(); ++x) jumps[lambdaRows[x]] = sub[x];
     }
     for (std::size_t i = 0; i < jumps.size(); ++i) {
-      if (refused) {
-        open.push_back(determined[i]);
-        continue;
-      }
       const ArcJump& j = jumps[i];
+      const bool held = C(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(i)) < kHeldVariance;
       std::optional<double> integer;
       if (j.integer) integer = static_cast<double>(*j.integer);
       const double k = std::round(j.floatCycles);
       if (held && std::abs(j.floatCycles - k) <= zModel * std::hypot(j.sigma, options_.slipJumpSigmaFloor)) integer = k;
       record(determined[i], j.floatCycles, j.sigma, integer, "");
+      // Not validated (or refused): it waits for a better-determined jump, while its arcs stay.
+      if (!integer || (!held && refused)) open.push_back(determined[i]);
     }
   }
   // Every arc of a signal broken at once (a whole-sky outage): their jumps share the common shift

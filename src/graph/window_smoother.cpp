@@ -486,14 +486,23 @@ bool WindowSmoother::recheckHolds() {
       if (f.kind != FactorKind::Carrier || classOf(f.arc) != classOf(f.refArc)) continue;
       const auto a = byArc.find(f.arc), b = byArc.find(f.refArc);
       if (a == byArc.end() && b == byArc.end()) continue;
-      const double u = evaluate(f).normalized;
+      // Twice the carrier's Cauchy cost (u^2 where it is small): a few outliers the loss already
+      // down-weights do not fail a correct hold, a wrong cycle (u of tens) on every epoch does.
+      const double u = evaluate(f).normalized, c = options_.smoother.problem.carrierCauchyC;
+      const double r = c * c * std::log1p(u * u / (c * c));
       for (const auto& it : {a, b})
-        if (it != byArc.end()) it->second.first += u * u, ++it->second.second;
+        if (it != byArc.end()) it->second.first += r, ++it->second.second;
     }
+  // Of the holds that fail, the one whose factors rose most per factor is released (a wrong one
+  // also raises the DDs of its reference satellite's arc, so the others wait for the next epoch's
+  // check, made without it).
   std::vector<std::size_t> failing;
+  double worst = 0;
   for (std::size_t h = 0; h < holds_.size(); ++h) {
     const auto& [sum, n] = byArc.at(holds_[h].arc);
-    if (n > 0 && sum > chiSquareUpperQuantile(n, options_.holdRecheckFalseAlarm)) failing.push_back(h);
+    if (n == 0 || sum <= chiSquareUpperQuantile(n, options_.holdRecheckFalseAlarm)) continue;
+    const double mean = sum / n;
+    if (failing.empty() || mean > worst) failing.assign(1, h), worst = mean;
   }
   if (failing.empty()) return false;
   for (auto it = failing.rbegin(); it != failing.rend(); ++it) {

@@ -52,5 +52,20 @@ TEST(CostAttribution, ARiseSpreadThinNamesNoCulpritButFailsTheBlock) {
   EXPECT_EQ(failing, 1);
 }
 
+// A merge of a long arc with a short one at a wrong integer: the solve keeps the ambiguity on the
+// long side, the short side's 15 epochs rise by 25 each. Over the whole footprint that is 0.37 per
+// factor, below one sigma's worth; over its short side 25: the culprit.
+TEST(CostAttribution, AWrongMergeShowsOnItsShorterSide) {
+  std::map<int, CarrierCosts::EpochCosts> before, after;
+  for (int k = 0; k < 1015; ++k) {
+    before[k][{kWrong, kRef, "L1C"}] = 0.5;
+    after[k][{kWrong, kRef, "L1C"}] = 0.5 + (k >= 1000 ? 25.0 : 0.0);
+  }
+  const CostFootprint merged{kWrong, "L1C", 0, 1014, 1000}, unsplit{kWrong, "L1C", 0, 1014};
+  const std::vector<double> allowed{allowedCostRise(1.0, 1, 1e-3)};
+  EXPECT_EQ(findCulprits(CarrierCosts(before), CarrierCosts(after), {merged}, allowed).size(), 1u);
+  EXPECT_TRUE(findCulprits(CarrierCosts(before), CarrierCosts(after), {unsplit}, allowed).empty());
+}
+
 }  // namespace
 }  // namespace slipguard::graph

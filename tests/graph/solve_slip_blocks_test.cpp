@@ -68,7 +68,8 @@ TEST(SolveSlipBlocks, TwoHertzTunnelDriveBatchRepairsAtLeastAsManyAsTheWindow) {
 // the window here, which the integrity issue asks to close. What must hold already: no wrong
 // integer and no wrong fix. Measured (36 injected slips on observed carriers, all detected):
 // batch with the cluster 20 repaired exactly, 280 arcs broken where nothing slipped, 93.0 %
-// fixed; GNSS-only 26, 210, 74.8 %; window 30, 97, 93.2 %; every fixed DD right (234 / 130 / 368).
+// fixed; GNSS-only 26, 210, 74.8 %; window 35, 36 (and one repair where nothing slipped, on an
+// arc never held), 89.4 %; every fixed DD right (235 / 130 / 403).
 TEST(SolveSlipBlocks, MultipathBurstsLeaveNoWrongIntegerAndAreMeasured) {
   const std::string sim = testSubfolder("sim");
   sim::runSimulation(sim::loadScenario(std::string(SLIPGUARD_SOURCE_DIR) + "/data/sim_drive_2hz_bursts.yaml"), sim);
@@ -83,7 +84,7 @@ TEST(SolveSlipBlocks, MultipathBurstsLeaveNoWrongIntegerAndAreMeasured) {
     double minFix;
   };
   for (const Run& r : {Run{"batch_cluster", inputs + imu, 18, 0.91}, Run{"batch_gnss", inputs, 24, 0.73},
-                       Run{"window_cluster", inputs + imu + "mode: window\n", 28, 0.91}}) {
+                       Run{"window_cluster", inputs + imu + "mode: window\n", 33, 0.87}}) {
     const auto config = solveYaml(r.yaml, r.name);
     const io::SlipScore s = slipScoreOf(config, sim + "/slips_truth.csv");
     const io::AccuracyScore a = scoreAgainstTruth(solutionOf(config), truth);

@@ -10,7 +10,11 @@
 // every satellite of the base and cancel in the double differences; what does not cancel is the
 // curvature of the atmosphere and of the broadcast clock error over the gap, millimetres over 30 s.
 // A carrier whose t1 value has LLI bit 0 (a slip between) is left out (the rover's arc then
-// breaks there, as it would at the base); bit 1 (half cycle) at either end is kept. Doppler and
+// breaks there, as it would at the base), and one whose bit 1 (half cycle) changes between the
+// two (the receiver resolved it: a half-cycle step); bit 1 at both ends is kept. Each time's
+// geometry uses the broadcast record selected for it, as the rover's does (one record for all
+// three, tried against a new record's jump within the interval, made sim_drive_a's 30 s base
+// worse: 4.96 against 3.93 mm horizontal RMS; not understood, left so). Doppler and
 // signal strength are interpolated as they are. GLONASS is left out (a wavelength per channel,
 // which the observations alone do not give).
 #include "slipguard/gnss/ephemeris_store.h"

@@ -45,7 +45,7 @@ struct AmbiguityFixing {
   std::set<int> fixedArcs;       // arcs whose DD to their reference is held (references of fixed components too)
   int wideLanesFixed = 0;
   int decisionBlocks = 0;        // LAMBDA calls (time blocks of DDs)
-  int failingModelTest = 0;      // DDs LAMBDA fixed whose float was too far from the integer (FixModelTest)
+  int failingModelTest = 0;      // DDs LAMBDA fixed whose float was too far from the integer (FixModelTest), over the attempts
   double ratio = 0, successRate = 0;  // the smallest ratio and the product of the success rates of the blocks that fixed
   double seconds = 0;            // covariance + search time
 };
@@ -56,7 +56,8 @@ std::vector<std::pair<int, int>> wideLanePairs(const std::vector<DdAmbiguity>& d
                                                const std::map<char, std::vector<char>>& bands);
 
 /// The float-vs-integer test of each fixed DD: |a - z| / sqrt(sigma^2 + sigmaFloor^2) within the
-/// two-sided normal quantile of falseAlarm, else the DD is not fixed. The ratio test compares
+/// two-sided normal quantile of falseAlarm; the DDs that fail leave their block and LAMBDA decides
+/// the rest again (the first decision's other integers were chosen jointly with them), up to 4 times. The ratio test compares
 /// integer candidates with each other, not with the float: a float solution biased as a whole (a
 /// short session, the position decimetres off) can validate a partial set whose floats lie ten
 /// sigmas from their integers. The floor: the covariance takes carrier noise as white, real

@@ -31,11 +31,15 @@ class CarrierCosts {
   std::map<int, EpochCosts> byEpoch_;
 };
 
-/// The carrier factors one decision touches: satellite and rover signal, epochs inclusive.
+/// The carrier factors one decision touches: satellite and rover signal, epochs inclusive. A
+/// merge of two arcs splits at the later arc's first epoch (`splitEpoch`, -1: no split): a wrong
+/// integer leaves the shared ambiguity fitted to the longer side and its rise on the shorter one,
+/// so the per-factor test looks at each side too.
 struct CostFootprint {
   gnss::SatId sat;
   std::string signal;
   int firstEpoch = 0, lastEpoch = -1;
+  int splitEpoch = -1;
 };
 
 /// The decisions to undo: those whose footprint's rise exceeds `allowed` (per decision) and

@@ -26,7 +26,7 @@ struct HoldCheckResult {
   int blocksFailing = 0;     // block checks that failed, over the rounds
   int released = 0;          // holds released
   bool passed = true;        // the first held solve passed every block's check
-  double costRise = 0;       // of the last held solve over the float one
+  double costRise = 0;       // of the final held solve over the float one
 };
 
 /// `problem` holds `fixing`'s DDs and has been solved; `floatCosts` are its carrier costs before

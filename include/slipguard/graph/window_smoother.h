@@ -22,8 +22,9 @@
 //      rate, partial), fix-and-hold: validated DDs get hold factors, kept while the arcs live;
 //      a new hold whose head carriers disagree with it beyond 4 sigma is taken back at once;
 //   5b. every hold still in the window is checked again each epoch (recheckHolds): the held arc's
-//      DD carriers against its class over the whole window, sum of squared normalised residuals
-//      against the chi-square quantile of their count at holdRecheckFalseAlarm; a failing hold
+//      DD carriers against its class over the whole window, twice their Cauchy cost (u^2 where
+//      small) against the chi-square quantile of their count at holdRecheckFalseAlarm; of the
+//      failing holds the one with the largest rise per factor (the others wait a check); it
 //      (a wrong integer the head test let through, or a slip repair rounded wrongly) is released,
 //      its classes rebuilt from the other holds, and the window solved again, before its arcs
 //      leave the window and the hold would go into the marginalisation prior for good;
