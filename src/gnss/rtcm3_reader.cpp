@@ -1,0 +1,185 @@
+#include "slipguard/gnss/rtcm3_reader.h"
+
+#include "rtcm3_bits.h"
+#include "slipguard/core/error.h"
+
+#include <algorithm>
+#include <fstream>
+#include <set>
+#include <tuple>
+
+namespace slipguard::gnss {
+namespace {
+
+constexpr char kCategory[] = "rtcm3";
+
+// RINEX order of a system's codes: by band, then attribute, then C L D S within a signal.
+bool rinexCodeOrder(const std::string& a, const std::string& b) {
+  static const std::string kinds = "CLDS";
+  return std::make_tuple(a[1], a[2], kinds.find(a[0])) < std::make_tuple(b[1], b[2], kinds.find(b[0]));
+}
+
+}  // namespace
+
+Rtcm3Decoder::Rtcm3Decoder(std::string name, const GpsTime& approximate, WarningLog* warnings)
+    : name_(std::move(name)),
+      approximate_(approximate),
+      warnings_(warnings),
+      splitter_([this](const Rtcm3Frame& f) { onFrame(f); },
+                [this](std::uint64_t offset) { warn(offset, "RTCM 3 CRC error; frame skipped"); }) {}
+
+void Rtcm3Decoder::warn(std::uint64_t offset, const std::string& message) {
+  if (warnings_) warnings_->warn(kCategory, "byte " + std::to_string(offset) + ": " + message, name_);
+}
+
+void Rtcm3Decoder::feed(const std::uint8_t* data, std::size_t size) {
+  splitter_.feed(data, size);
+  log_.stream = splitter_.stats();
+}
+
+void Rtcm3Decoder::onFrame(const Rtcm3Frame& frame) {
+  GnssSystem system;
+  int type = 0;
+  if (rtcm3MsmType(frame.messageNumber, system, type)) {
+    Rtcm3MsmMessage message;
+    std::string problem;
+    if (!msm_.decode(frame.payload, approximate_, message, problem)) {
+      ++log_.counts.malformed;
+      warn(frame.offset, problem + "; skipped");
+      return;
+    }
+    ++log_.counts.msm;
+    addMsm(message, frame.offset);
+  } else if (frame.messageNumber == 1005 || frame.messageNumber == 1006) {
+    if (!decodeBasePosition(frame)) {
+      ++log_.counts.malformed;
+      warn(frame.offset, "message " + std::to_string(frame.messageNumber) + " of " +
+                             std::to_string(frame.payload.size()) + " bytes is too short; skipped");
+      return;
+    }
+    ++log_.counts.basePositions;
+  } else {
+    ++log_.counts.other[frame.messageNumber];
+  }
+}
+
+void Rtcm3Decoder::addMsm(const Rtcm3MsmMessage& message, std::uint64_t offset) {
+  if (pending_ && std::abs(message.time - pending_->time) > 1e-4) {
+    if (message.time < pending_->time) {
+      ++log_.counts.outOfOrder;
+      warn(offset, "MSM epoch " + message.time.toCalendarString(3) + " before the current epoch " +
+                       pending_->time.toCalendarString(3) + "; skipped");
+      return;
+    }
+    completeEpoch();
+  }
+  if (!pending_) {
+    if (!log_.epochs.empty() && !(message.time > log_.epochs.back().time)) {
+      ++log_.counts.outOfOrder;
+      warn(offset, "MSM epoch " + message.time.toCalendarString(3) + " not after the previous epoch; skipped");
+      return;
+    }
+    pending_ = ObservationEpoch{};
+    pending_->time = message.time;
+  }
+  for (const auto& s : message.satellites) {
+    auto it = std::find_if(pending_->satellites.begin(), pending_->satellites.end(),
+                           [&](const SatelliteObservation& o) { return o.sat == s.sat; });
+    if (it == pending_->satellites.end()) pending_->satellites.push_back(s);
+    else
+      for (const auto& [code, v] : s.values) it->values[code] = v;
+  }
+  pendingMoreFollow_ = message.moreFollow;
+}
+
+void Rtcm3Decoder::completeEpoch() {
+  if (!pending_) return;
+  if (pendingMoreFollow_) {
+    ++log_.counts.incompleteEpochs;
+    warn(splitter_.pendingOffset(), "epoch " + pending_->time.toCalendarString(3) +
+                                        " ended while its last MSM said more follow (messages lost?)");
+  }
+  std::sort(pending_->satellites.begin(), pending_->satellites.end(),
+            [](const SatelliteObservation& a, const SatelliteObservation& b) { return a.sat < b.sat; });
+  approximate_ = pending_->time;
+  log_.epochs.push_back(std::move(*pending_));
+  pending_.reset();
+  pendingMoreFollow_ = false;
+}
+
+// 1005 (table 3.5-5): DF002, DF003, DF021 ITRF year, DF022-DF024 systems, DF141 reference
+// station, DF025 X (38 bits, 0.0001 m), DF142, DF001, DF026 Y, DF364 quarter cycle, DF027 Z;
+// 1006 adds DF028 antenna height (16 bits, 0.0001 m).
+bool Rtcm3Decoder::decodeBasePosition(const Rtcm3Frame& frame) {
+  detail::BitReader r(frame.payload);
+  Rtcm3BasePosition base;
+  r.skip(12);
+  base.station = static_cast<int>(r.u(12));
+  r.skip(6 + 1 + 1 + 1 + 1);
+  base.ecef.x() = r.s(38) * 1e-4;
+  r.skip(1 + 1);
+  base.ecef.y() = r.s(38) * 1e-4;
+  r.skip(2);
+  base.ecef.z() = r.s(38) * 1e-4;
+  if (frame.messageNumber == 1006) {
+    base.antennaHeight = r.u(16) * 1e-4;
+    base.fromMessage1006 = true;
+  }
+  if (r.overrun()) return false;
+  log_.basePosition = base;
+  return true;
+}
+
+void Rtcm3Decoder::finish() {
+  if (const std::size_t n = splitter_.pending())
+    warn(splitter_.pendingOffset(), "truncated RTCM 3 frame at the end (" + std::to_string(n) + " bytes); skipped");
+  splitter_.finish();
+  pendingMoreFollow_ = false;  // the stream's end completes the last epoch
+  completeEpoch();
+  log_.stream = splitter_.stats();
+  log_.counts.unmappedSignals = msm_.unmappedSignals();
+  log_.counts.droppedWithoutChannel = msm_.droppedWithoutChannel();
+  if (log_.counts.droppedWithoutChannel > 0 && warnings_)
+    warnings_->warn(kCategory, std::to_string(log_.counts.droppedWithoutChannel) +
+                                   " GLONASS carriers / Dopplers without a frequency channel; left out",
+                    name_);
+  std::map<char, std::set<std::string>> seen;
+  for (const auto& e : log_.epochs)
+    for (const auto& s : e.satellites)
+      for (const auto& [code, value] : s.values) seen[s.sat.systemChar()].insert(code);
+  log_.header.version = 3.04;
+  log_.header.types.clear();
+  for (const auto& [system, codes] : seen) {
+    std::vector<std::string> ordered(codes.begin(), codes.end());
+    std::sort(ordered.begin(), ordered.end(), rinexCodeOrder);
+    log_.header.types[system] = ordered;
+  }
+  log_.header.fileSystem = log_.header.types.size() == 1 ? log_.header.types.begin()->first : 'M';
+  log_.header.glonassChannels = msm_.glonassChannels();
+  if (log_.basePosition) {
+    log_.header.approxPosition = log_.basePosition->ecef;
+    log_.header.antennaDeltaHen.x() = log_.basePosition->antennaHeight;
+  }
+  if (!log_.epochs.empty()) log_.header.firstObservation = log_.epochs.front().time;
+}
+
+Rtcm3Log decodeRtcm3Bytes(const std::vector<std::uint8_t>& bytes, const std::string& name, const GpsTime& approximate,
+                          WarningLog* warnings) {
+  if (bytes.empty()) throw Error("empty RTCM 3 file", name);
+  Rtcm3Decoder decoder(name, approximate, warnings);
+  decoder.feed(bytes.data(), bytes.size());
+  decoder.finish();
+  if (decoder.log().stream.frames == 0)
+    throw Error("no RTCM 3 frame with a valid CRC in " + std::to_string(bytes.size()) + " bytes", name);
+  return decoder.takeLog();
+}
+
+Rtcm3Log readRtcm3File(const std::string& path, const GpsTime& approximate, WarningLog* warnings) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw Error("cannot open RTCM 3 file", path);
+  std::vector<std::uint8_t> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (in.bad()) throw Error("read error", path);
+  return decodeRtcm3Bytes(bytes, path, approximate, warnings);
+}
+
+}  // namespace slipguard::gnss

@@ -1,0 +1,171 @@
+// The RTCM 3 decoder on a real stream from an independent encoder: RTKLIB's str2str turns the
+// longmont_walk UBX log (../shared/data/longmont_walk/gnss_1730.ubx) into MSM7 (1077 GPS, 1097
+// Galileo), 1019 / 1045 ephemerides and 1005 (the command of the data's SOURCE.txt), run inside
+// the test; the decoded observations are compared with our own UBX decode of the same log.
+#include "test_support.h"
+
+#include "slipguard/core/constants.h"
+#include "slipguard/core/frames.h"
+#include "slipguard/gnss/rtcm3_reader.h"
+#include "slipguard/gnss/ubx_reader.h"
+
+#include <algorithm>
+#include <filesystem>
+#include <map>
+
+namespace slipguard::gnss {
+namespace {
+
+bool haveStr2str() { return test::runCommand("command -v str2str") == 0; }
+
+// Runs str2str on `ubx` into `out`. str2str does not stop at the end of a file input, so it runs
+// in the background until its output has stopped growing for a second (at most 60 s), then is
+// ended by its own process id.
+std::string str2strRtcm3(const std::string& ubx, const std::string& dir) {
+  const std::string out = dir + "/walk.rtcm3";
+  test::writeFile(dir + "/str2str.sh",
+                  "str2str -in 'file://" + ubx + "#ubx' -out 'file://" + out +
+                      "#rtcm3' -msg '1077,1097,1019,1045,1005(10)' -p 40.0966 -105.1472 1601 &\n"
+                      "pid=$!; prev=-1\n"
+                      "for i in $(seq 1 120); do\n"
+                      "  sleep 0.5; s=$(stat -c %s '" + out + "' 2>/dev/null || echo 0)\n"
+                      "  if [ \"$s\" -gt 0 ] && [ \"$s\" = \"$prev\" ]; then break; fi; prev=$s\n"
+                      "done\n"
+                      "kill $pid; wait $pid; true\n");
+  test::runCommand("cd '" + dir + "' && bash str2str.sh");
+  return out;
+}
+
+const ObservationEpoch* findEpoch(const std::vector<ObservationEpoch>& epochs, const GpsTime& t) {
+  const auto it = std::lower_bound(epochs.begin(), epochs.end(), t - 1e-4,
+                                   [](const ObservationEpoch& e, const GpsTime& x) { return e.time < x; });
+  return it != epochs.end() && std::abs(it->time - t) < 1e-4 ? &*it : nullptr;
+}
+
+class Rtcm3Longmont : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    ubxPath_ = test::sharedData("longmont_walk/gnss_1730.ubx");
+    if (ubxPath_.empty()) GTEST_SKIP() << "shared data 'longmont_walk/gnss_1730.ubx' not found under "
+                                       << test::sharedDataDir() << " (set SLIPGUARD_SHARED_DATA)";
+    if (!haveStr2str()) GTEST_SKIP() << "RTKLIB's str2str not on PATH (Debian package rtklib)";
+    rtcmPath_ = str2strRtcm3(ubxPath_, test::scratchDir());
+    ASSERT_TRUE(std::filesystem::exists(rtcmPath_) && std::filesystem::file_size(rtcmPath_) > 0)
+        << "str2str wrote nothing to " << rtcmPath_;
+  }
+  std::string ubxPath_, rtcmPath_;
+};
+
+// What both hold must agree at MSM7 resolution (code 2^-29 ms = 0.56 mm, carrier 2^-31 ms =
+// 0.14 mm, Doppler 0.0001 m/s, C/N0 1/16 dB-Hz), with two exceptions made by the encoder, both
+// in RTKLIB 2.4.3's rtcm3e.c gen_msm_sig(): (1) it subtracts an integer number of cycles from
+// each carrier arc (fixed where the arc starts, at a slip), so a carrier equals the UBX one up to
+// an integer constant along an arc; (2) it subtracts that offset from an absent carrier too, so a
+// cell whose UBX carrier was invalid carries a phase where the UBX decode has none.
+TEST_F(Rtcm3Longmont, Msm7ObservationsEqualTheUbxDecode) {
+  WarningLog warnings;
+  const Rtcm3Log rtcm = readRtcm3File(rtcmPath_, GpsTime::fromCalendar(2025, 8, 28, 12, 0, 0), &warnings);
+  const UbxLog ubx = readUbxFile(ubxPath_);
+  EXPECT_EQ(rtcm.stream.badCrcs, 0u);
+  EXPECT_EQ(rtcm.stream.skippedBytes, 0u);
+  EXPECT_EQ(rtcm.counts.malformed, 0u);
+  EXPECT_EQ(rtcm.counts.incompleteEpochs, 0u);
+  EXPECT_EQ(rtcm.counts.unmappedSignals, 0u);
+  EXPECT_EQ(warnings.total(), 0u) << warnings.summary();
+  ASSERT_EQ(rtcm.epochs.size(), ubx.epochs.size());
+
+  struct Arc {
+    double offset = 0.0;
+  };
+  std::map<std::pair<SatId, std::string>, Arc> arcs;
+  std::size_t satsBoth = 0, values = 0, phases = 0, slips = 0, halfCycles = 0, lliDiffer = 0, arcOffsetChanges = 0;
+  std::size_t absentCarriers = 0, otherOnlyRtcm = 0, satsOnlyRtcm = 0;
+  double worstTime = 0.0;
+  std::map<char, double> worst;  // by observable kind (carrier: after the arc's integer offset)
+  std::map<std::string, std::size_t> onlyUbx;
+  for (std::size_t e = 0; e < rtcm.epochs.size(); ++e) {
+    const ObservationEpoch& r = rtcm.epochs[e];
+    const ObservationEpoch& u = ubx.epochs[e];
+    worstTime = std::max(worstTime, std::abs(r.time - u.time));
+    for (const auto& rs : r.satellites) {
+      const SatelliteObservation* us = u.find(rs.sat);
+      if (!us) {
+        ++satsOnlyRtcm;
+        continue;
+      }
+      ++satsBoth;
+      for (const auto& [code, rv] : rs.values) {
+        const ObservationValue* uv = us->find(code);
+        if (!uv) {
+          // Exception (2): a carrier the UBX decode left out as invalid, its code present.
+          if (code[0] == 'L' && us->find("C" + code.substr(1))) ++absentCarriers;
+          else ++otherOnlyRtcm;
+          continue;
+        }
+        ++values;
+        double d = rv.value - uv->value;
+        if (code[0] == 'L') {
+          ++phases;
+          slips += rv.lli & 1;
+          halfCycles += (rv.lli & 2) >> 1;
+          if (rv.lli != uv->lli) ++lliDiffer;
+          // Exception (1): an integer offset per arc, constant until the next slip flag.
+          auto [it, first] = arcs.try_emplace({rs.sat, code});
+          const double n = std::round(d);
+          if (!first && !(rv.lli & 1) && n != it->second.offset) ++arcOffsetChanges;
+          it->second.offset = n;
+          d -= n;
+        }
+        worst[code[0]] = std::max(worst[code[0]], std::abs(d));
+      }
+    }
+    for (const auto& us : u.satellites) {
+      const SatelliteObservation* rs = r.find(us.sat);
+      for (const auto& [code, uv] : us.values)
+        if (!rs || !rs->find(code)) ++onlyUbx[std::string(1, us.sat.systemChar()) + code];
+    }
+  }
+  std::cout << "[ measured ] " << rtcm.epochs.size() << " epochs (largest time difference " << worstTime
+            << " s); satellite-epochs " << satsBoth << ", values " << values << " (carriers " << phases
+            << ": slip flags " << slips << ", half-cycle " << halfCycles << ", LLI differing " << lliDiffer
+            << ", arc offset changes without a slip flag " << arcOffsetChanges << "); carriers only in RTCM "
+            << absentCarriers << ", other values only in RTCM " << otherOnlyRtcm << ", satellites only in RTCM "
+            << satsOnlyRtcm << "\n[ measured ] largest |RTCM - UBX|:";
+  for (const auto& [kind, w] : worst) std::cout << " " << kind << " " << w;
+  std::cout << "\n[ measured ] only in the UBX decode (str2str sends only GPS and Galileo, and only what RTKLIB's "
+               "UBX decoder maps):";
+  for (const auto& [code, n] : onlyUbx) std::cout << " " << code << "=" << n;
+  std::cout << "\n[ measured ] messages: MSM " << rtcm.counts.msm << ", 1005/1006 " << rtcm.counts.basePositions
+            << ", other:";
+  for (const auto& [number, n] : rtcm.counts.other) std::cout << " " << number << "=" << n;
+  std::cout << "\n";
+
+  // MSM7 resolution, as measured: code 0.28 mm (half of 2^-29 ms), carrier 0.0008 cycles
+  // (half of 2^-31 ms at L2 plus the UBX value's own rounding), Doppler 0.00026 Hz, C/N0 exact.
+  EXPECT_LT(worstTime, 1e-6);
+  EXPECT_LE(worst['C'], 0.5 * std::ldexp(1.0, -29) * 1e-3 * constants::kSpeedOfLight + 1e-6);
+  EXPECT_LT(worst['L'], 1e-3);
+  EXPECT_LT(worst['D'], 5e-4);
+  EXPECT_EQ(worst['S'], 0.0);
+  EXPECT_EQ(arcOffsetChanges, 0u);
+  EXPECT_EQ(otherOnlyRtcm, 0u);
+  EXPECT_EQ(satsOnlyRtcm, 0u);
+  // The one LLI difference: G18 L2L at 17:30:45.248, its first carrier after an L2 code-only
+  // start: convbin's convention (and ubx_raw_measurements.h's) does not carry a first epoch's
+  // flag to a later carrier; the lock time of 0 in the RTCM cell does carry here.
+  EXPECT_LE(lliDiffer, 1u);
+  EXPECT_EQ(satsBoth, 7422u);
+  EXPECT_EQ(values, 40697u);
+  EXPECT_EQ(phases, 7325u);
+  EXPECT_EQ(absentCarriers, 86u);
+  // What str2str sends of the UBX decode: GPS L1C/L2L and Galileo E1 C: no L5, E5a, E6, BeiDou, SBAS.
+  // (96 L2 Dopplers str2str did not send, GD2L, are not traced further.)
+  for (const auto& [code, n] : onlyUbx) {
+    const char system = code[0];
+    const std::string band = code.substr(2);
+    EXPECT_TRUE(system == 'C' || system == 'S' || band == "5Q" || band == "6B" || code == "GD2L") << code << " " << n;
+  }
+}
+
+}  // namespace
+}  // namespace slipguard::gnss
