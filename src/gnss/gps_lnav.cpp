@@ -45,6 +45,8 @@ double fitIntervalHours(int flag, int iodc) {
 
 }  // namespace
 
+double gpsFitIntervalHours(int flag, int iodc) { return fitIntervalHours(flag, iodc); }
+
 double gpsUraMetres(int index) {
   static const double nominal[16] = {2.0, 2.8, 4.0, 5.7, 8.0, 11.3, 16.0, 32.0, 64.0,
                                      128.0, 256.0, 512.0, 1024.0, 2048.0, 4096.0, 8192.0};

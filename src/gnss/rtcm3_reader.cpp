@@ -1,6 +1,7 @@
 #include "slipguard/gnss/rtcm3_reader.h"
 
 #include "rtcm3_bits.h"
+#include "slipguard/gnss/rtcm3_ephemeris.h"
 #include "slipguard/core/error.h"
 
 #include <algorithm>
@@ -58,9 +59,29 @@ void Rtcm3Decoder::onFrame(const Rtcm3Frame& frame) {
       return;
     }
     ++log_.counts.basePositions;
+  } else if (frame.messageNumber == 1019) {
+    addEphemeris(frame);
   } else {
     ++log_.counts.other[frame.messageNumber];
   }
+}
+
+void Rtcm3Decoder::addEphemeris(const Rtcm3Frame& frame) {
+  KeplerEphemeris eph;
+  std::string problem;
+  const GpsTime now = pending_ ? pending_->time : approximate_;
+  if (!decodeRtcm3GpsEphemeris(frame.payload, now, eph, problem)) {
+    ++log_.counts.malformed;
+    warn(frame.offset, problem + "; skipped");
+    return;
+  }
+  ++log_.counts.ephemerides;
+  for (const auto& k : log_.nav.kepler)
+    if (k.sat == eph.sat && k.iode == eph.iode && k.toe == eph.toe) {
+      ++log_.counts.repeatedEphemerides;
+      return;
+    }
+  log_.nav.kepler.push_back(eph);
 }
 
 void Rtcm3Decoder::addMsm(const Rtcm3MsmMessage& message, std::uint64_t offset) {

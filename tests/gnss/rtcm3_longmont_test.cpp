@@ -167,5 +167,44 @@ TEST_F(Rtcm3Longmont, Msm7ObservationsEqualTheUbxDecode) {
   }
 }
 
+// str2str's 1019 from the log's LNAV subframes against our LNAV decode of the same subframes:
+// every field equal (the same broadcast bits), except the transmission time, which 1019 does
+// not carry. str2str sends no 1045 / 1046 here: RTKLIB decodes no Galileo ephemeris from this
+// log (its nav file has none either, see ubx_longmont_test.cpp).
+TEST_F(Rtcm3Longmont, GpsEphemerides1019EqualTheUbxDecode) {
+  const Rtcm3Log rtcm = readRtcm3File(rtcmPath_, GpsTime::fromCalendar(2025, 8, 28, 12, 0, 0));
+  const UbxLog ubx = readUbxFile(ubxPath_);
+  std::size_t compared = 0;
+  for (const auto& r : rtcm.nav.kepler) {
+    const KeplerEphemeris* found = nullptr;
+    for (const auto& o : ubx.nav.kepler)
+      if (o.sat == r.sat && o.iode == r.iode) found = &o;
+    ASSERT_NE(found, nullptr) << r.sat.toString() << " IODE " << r.iode << " not in the UBX decode";
+    const KeplerEphemeris& o = *found;
+    const std::string id = r.sat.toString() + " ";
+    EXPECT_EQ(r.toe, o.toe) << id;
+    EXPECT_EQ(r.toc, o.toc) << id;
+    const std::vector<std::pair<const char*, std::pair<double, double>>> fields = {
+        {"af0", {r.af0, o.af0}},       {"af1", {r.af1, o.af1}},         {"af2", {r.af2, o.af2}},
+        {"crs", {r.crs, o.crs}},       {"deltaN", {r.deltaN, o.deltaN}}, {"m0", {r.m0, o.m0}},
+        {"cuc", {r.cuc, o.cuc}},       {"e", {r.e, o.e}},               {"cus", {r.cus, o.cus}},
+        {"sqrtA", {r.sqrtA, o.sqrtA}}, {"toe", {r.toeSeconds, o.toeSeconds}}, {"cic", {r.cic, o.cic}},
+        {"omega0", {r.omega0, o.omega0}}, {"cis", {r.cis, o.cis}},     {"i0", {r.i0, o.i0}},
+        {"crc", {r.crc, o.crc}},       {"omega", {r.omega, o.omega}},   {"omegaDot", {r.omegaDot, o.omegaDot}},
+        {"idot", {r.idot, o.idot}},    {"codesOnL2", {r.codesOnL2, o.codesOnL2}}, {"week", {r.week, o.week}},
+        {"l2pFlag", {r.l2pFlag, o.l2pFlag}}, {"accuracy", {r.accuracy, o.accuracy}},
+        {"health", {r.health, o.health}}, {"tgd", {r.tgd1, o.tgd1}},   {"iodc", {r.iodc, o.iodc}},
+        {"fitInterval", {r.fitInterval, o.fitInterval}}};
+    for (const auto& [name, v] : fields) EXPECT_EQ(v.first, v.second) << id << name;
+    EXPECT_LT(std::abs(r.transmissionTime - o.transmissionTime), 300.0) << id << "(receiver time vs HOW)";
+    ++compared;
+  }
+  std::cout << "[ measured ] 1019 messages " << rtcm.counts.ephemerides << " (" << rtcm.counts.repeatedEphemerides
+            << " repeats), distinct " << rtcm.nav.kepler.size() << ", compared " << compared << "; UBX GPS/Galileo "
+            << ubx.nav.kepler.size() << "\n";
+  EXPECT_EQ(compared, 4u);
+  EXPECT_EQ(rtcm.counts.ephemerides, 11u);
+}
+
 }  // namespace
 }  // namespace slipguard::gnss

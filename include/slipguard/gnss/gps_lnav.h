@@ -45,5 +45,8 @@ class GpsLnavDecoder {
 /// 2^(N-2) above, written to one decimal as in the ICD); N = 15 ("no accuracy prediction")
 /// gives 8192 m, the value RTKLIB writes.
 double gpsUraMetres(int index);
+/// Curve fit interval in hours from the fit interval flag and IODC (IS-GPS-200N 20.3.4.4 and
+/// Table 20-XII): flag 0 is 4 h; flag 1 is 6 h except the IODCs the table lists.
+double gpsFitIntervalHours(int flag, int iodc);
 
 }  // namespace slipguard::gnss

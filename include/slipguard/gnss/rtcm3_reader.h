@@ -1,13 +1,15 @@
 #pragma once
 // An RTCM 3 stream or file to observation epochs and the base position: MSM4-7 of GPS, GLONASS,
 // Galileo, QZSS and BeiDou (rtcm3_msm.h) and 1005 / 1006 (RTCM 10403.3 section 3.5.3: station
-// ARP in ECEF, DF025-DF027, and 1006's antenna height DF028). Epochs are assembled from the
+// ARP in ECEF, DF025-DF027, and 1006's antenna height DF028) and GPS ephemerides 1019
+// (rtcm3_ephemeris.h). Epochs are assembled from the
 // MSM of one epoch time: messages with the same time are merged (the multiple message bit DF393
 // says more of the epoch follow), an epoch is complete when a message of a later time arrives or
 // the stream ends. Frames failing the CRC are counted and skipped (rtcm3_frame.h); a malformed
 // message is skipped with a counted warning (category "rtcm3") naming its byte offset; message
 // types not decoded are counted. Fed bytes in chunks, so any transport can drive it.
 #include "slipguard/core/warnings.h"
+#include "slipguard/gnss/rinex_nav.h"
 #include "slipguard/gnss/rtcm3_frame.h"
 #include "slipguard/gnss/rtcm3_msm.h"
 #include "slipguard/gnss/types.h"
@@ -32,6 +34,8 @@ struct Rtcm3BasePosition {
 struct Rtcm3MessageCounts {
   std::size_t msm = 0;            // MSM4-7 messages decoded
   std::size_t basePositions = 0;  // 1005 / 1006
+  std::size_t ephemerides = 0;    // 1019 decoded (repeats included)
+  std::size_t repeatedEphemerides = 0;  // of those, the same satellite, IODE and toe as one kept
   std::size_t malformed = 0;      // messages skipped for a bad length or content
   std::size_t outOfOrder = 0;     // MSM of an epoch before the current one, skipped
   std::size_t incompleteEpochs = 0;  // epochs ended while their last message said more follow
@@ -44,6 +48,7 @@ struct Rtcm3Log {
   ObservationHeader header;  // codes seen per system, GLONASS channels, first epoch, base position
   std::vector<ObservationEpoch> epochs;
   std::optional<Rtcm3BasePosition> basePosition;  // the latest 1005 / 1006
+  NavigationData nav;  // 1019 GPS ephemerides, each issue once, in order of arrival
   Rtcm3StreamStats stream;
   Rtcm3MessageCounts counts;
 };
@@ -67,6 +72,7 @@ class Rtcm3Decoder {
   void addMsm(const Rtcm3MsmMessage& message, std::uint64_t offset);
   void completeEpoch();
   bool decodeBasePosition(const Rtcm3Frame& frame);
+  void addEphemeris(const Rtcm3Frame& frame);
   void warn(std::uint64_t offset, const std::string& message);
 
   std::string name_;
