@@ -9,14 +9,53 @@
 #include "slipguard/gnss/rtcm3_reader.h"
 #include "slipguard/gnss/ubx_reader.h"
 
+#include "slipguard/core/error.h"
+
 #include <algorithm>
 #include <filesystem>
 #include <map>
+#include <random>
+#include <sstream>
 
 namespace slipguard::gnss {
 namespace {
 
 bool haveStr2str() { return test::runCommand("command -v str2str") == 0; }
+
+std::vector<std::uint8_t> readBytes(const std::string& path) {
+  const std::string text = test::readFile(path);
+  return std::vector<std::uint8_t>(text.begin(), text.end());
+}
+
+struct FrameSpan {
+  std::uint64_t offset;
+  std::size_t size;
+  int messageNumber;
+};
+std::vector<FrameSpan> frameSpans(const std::vector<std::uint8_t>& bytes) {
+  std::vector<FrameSpan> spans;
+  Rtcm3FrameSplitter splitter(
+      [&](const Rtcm3Frame& f) { spans.push_back({f.offset, f.payload.size() + 6, f.messageNumber}); });
+  splitter.feed(bytes.data(), bytes.size());
+  return spans;
+}
+
+// Satellite-by-satellite, value-by-value equality of two epochs.
+bool sameEpoch(const ObservationEpoch& a, const ObservationEpoch& b) {
+  if (a.time != b.time || a.satellites.size() != b.satellites.size()) return false;
+  for (std::size_t s = 0; s < a.satellites.size(); ++s) {
+    const auto& x = a.satellites[s];
+    const auto& y = b.satellites[s];
+    if (x.sat != y.sat || x.values.size() != y.values.size()) return false;
+    for (const auto& [code, v] : x.values) {
+      const ObservationValue* w = y.find(code);
+      if (!w || w->value != v.value || w->lli != v.lli) return false;
+    }
+  }
+  return true;
+}
+
+const GpsTime kWalkDay = GpsTime::fromCalendar(2025, 8, 28, 12, 0, 0);
 
 // Runs str2str on `ubx` into `out`. str2str does not stop at the end of a file input, so it runs
 // in the background until its output has stopped growing for a second (at most 60 s), then is
@@ -64,7 +103,7 @@ class Rtcm3Longmont : public ::testing::Test {
 // cell whose UBX carrier was invalid carries a phase where the UBX decode has none.
 TEST_F(Rtcm3Longmont, Msm7ObservationsEqualTheUbxDecode) {
   WarningLog warnings;
-  const Rtcm3Log rtcm = readRtcm3File(rtcmPath_, GpsTime::fromCalendar(2025, 8, 28, 12, 0, 0), &warnings);
+  const Rtcm3Log rtcm = readRtcm3File(rtcmPath_, kWalkDay, &warnings);
   const UbxLog ubx = readUbxFile(ubxPath_);
   EXPECT_EQ(rtcm.stream.badCrcs, 0u);
   EXPECT_EQ(rtcm.stream.skippedBytes, 0u);
@@ -172,7 +211,7 @@ TEST_F(Rtcm3Longmont, Msm7ObservationsEqualTheUbxDecode) {
 // not carry. str2str sends no 1045 / 1046 here: RTKLIB decodes no Galileo ephemeris from this
 // log (its nav file has none either, see ubx_longmont_test.cpp).
 TEST_F(Rtcm3Longmont, GpsEphemerides1019EqualTheUbxDecode) {
-  const Rtcm3Log rtcm = readRtcm3File(rtcmPath_, GpsTime::fromCalendar(2025, 8, 28, 12, 0, 0));
+  const Rtcm3Log rtcm = readRtcm3File(rtcmPath_, kWalkDay);
   const UbxLog ubx = readUbxFile(ubxPath_);
   std::size_t compared = 0;
   for (const auto& r : rtcm.nav.kepler) {
@@ -204,6 +243,135 @@ TEST_F(Rtcm3Longmont, GpsEphemerides1019EqualTheUbxDecode) {
             << ubx.nav.kepler.size() << "\n";
   EXPECT_EQ(compared, 4u);
   EXPECT_EQ(rtcm.counts.ephemerides, 11u);
+}
+
+// Bad streams (no crash, each counted with a clear warning, the rest decoded).
+TEST(Rtcm3BadInput, RandomBytesAreAClearError) {
+  std::mt19937 rng(26);
+  std::vector<std::uint8_t> bytes(200000);
+  for (auto& b : bytes) b = static_cast<std::uint8_t>(rng());
+  // Plenty of preambles with a plausible length so the CRC path runs, not only the scan.
+  for (std::size_t i = 0; i + 2 < bytes.size(); i += 97) bytes[i] = 0xD3, bytes[i + 1] = 0x00;
+  WarningLog warnings;
+  warnings.setSink(nullptr);
+  try {
+    decodeRtcm3Bytes(bytes, "noise.rtcm3", kWalkDay, &warnings);
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.file(), "noise.rtcm3");
+    EXPECT_NE(std::string(e.what()).find("no RTCM 3 frame"), std::string::npos) << e.what();
+  }
+  EXPECT_GT(warnings.count("rtcm3"), 1000u);  // the preambles whose CRC failed
+  EXPECT_THROW(decodeRtcm3Bytes({}, "empty.rtcm3", kWalkDay), Error);
+  EXPECT_THROW(readRtcm3File("/nonexistent/base.rtcm3", kWalkDay), Error);
+}
+
+TEST_F(Rtcm3Longmont, TruncatedLastMessageIsCountedWithItsOffset) {
+  const auto clean = readBytes(rtcmPath_);
+  const auto spans = frameSpans(clean);
+  const Rtcm3Log full = decodeRtcm3Bytes(clean, "walk.rtcm3", kWalkDay);
+  // Cut in the middle of the 100th 1077, the first message of its epoch here.
+  std::size_t seen = 0, cutFrame = 0;
+  for (std::size_t i = 0; i < spans.size(); ++i)
+    if (spans[i].messageNumber == 1077 && ++seen == 100) {
+      cutFrame = i;
+      break;
+    }
+  ASSERT_GT(cutFrame, 0u);
+  const std::uint64_t cutAt = spans[cutFrame].offset + spans[cutFrame].size / 2;
+  const std::vector<std::uint8_t> truncated(clean.begin(), clean.begin() + static_cast<std::ptrdiff_t>(cutAt));
+  WarningLog warnings;
+  std::ostringstream printed;
+  warnings.setSink(&printed);
+  const Rtcm3Log log = decodeRtcm3Bytes(truncated, "cut.rtcm3", kWalkDay, &warnings);
+  EXPECT_EQ(warnings.count("rtcm3"), 1u) << printed.str();
+  EXPECT_NE(printed.str().find("cut.rtcm3: byte " + std::to_string(spans[cutFrame].offset) + ": truncated"),
+            std::string::npos)
+      << printed.str();
+  EXPECT_EQ(log.stream.frames, cutFrame);
+  ASSERT_EQ(log.epochs.size(), 99u);
+  for (std::size_t e = 0; e < log.epochs.size(); ++e) EXPECT_TRUE(sameEpoch(log.epochs[e], full.epochs[e])) << e;
+}
+
+TEST_F(Rtcm3Longmont, CrcErrorEveryHundredMessagesIsCountedAndSkipped) {
+  auto bytes = readBytes(rtcmPath_);
+  const auto spans = frameSpans(bytes);
+  const Rtcm3Log full = decodeRtcm3Bytes(bytes, "walk.rtcm3", kWalkDay);
+  std::size_t corrupted = 0, lastOfEpoch = 0;
+  for (std::size_t i = 99; i < spans.size(); i += 100) {
+    bytes[spans[i].offset + 5] ^= 0x10;  // a bit inside the message: its CRC fails
+    ++corrupted;
+    lastOfEpoch += spans[i].messageNumber == 1097;
+  }
+  WarningLog warnings;
+  warnings.setSink(nullptr);
+  const Rtcm3Log log = decodeRtcm3Bytes(bytes, "crc.rtcm3", kWalkDay, &warnings);
+  EXPECT_EQ(log.stream.badCrcs, corrupted);
+  EXPECT_EQ(log.stream.frames, spans.size() - corrupted);
+  // The resynchronisation finds every intact frame: only the corrupted frames' bytes are skipped.
+  std::size_t corruptedBytes = 0;
+  for (std::size_t i = 99; i < spans.size(); i += 100) corruptedBytes += spans[i].size;
+  EXPECT_EQ(log.stream.skippedBytes, corruptedBytes);
+  // An epoch whose last MSM (1097, after a 1077 saying more follow) was lost is reported.
+  EXPECT_EQ(log.counts.incompleteEpochs, lastOfEpoch);
+  ASSERT_EQ(log.epochs.size(), full.epochs.size());
+  std::size_t intact = 0;
+  // An epoch that lost an MSM has fewer signals; one that did not but follows a lost message may
+  // carry a slip flag the lost message held (its lock time dropped since the last one seen).
+  std::size_t fewerSignals = 0, carriedSlips = 0, epochsWithCarriedSlips = 0;
+  for (std::size_t e = 0; e < log.epochs.size(); ++e) {
+    if (sameEpoch(log.epochs[e], full.epochs[e])) {
+      ++intact;
+      continue;
+    }
+    std::size_t a = 0, b = 0;
+    for (const auto& s : log.epochs[e].satellites) a += s.values.size();
+    for (const auto& s : full.epochs[e].satellites) b += s.values.size();
+    if (a < b) {
+      ++fewerSignals;
+      continue;
+    }
+    // Same signals: the only difference allowed is a slip flag added.
+    ++epochsWithCarriedSlips;
+    for (const auto& s : log.epochs[e].satellites)
+      for (const auto& [code, v] : s.values) {
+        const ObservationValue* w = full.epochs[e].find(s.sat)->find(code);
+        ASSERT_NE(w, nullptr);
+        EXPECT_EQ(v.value, w->value) << e << " " << s.sat.toString() << " " << code;
+        if (v.lli != w->lli) {
+          EXPECT_EQ(v.lli, w->lli | 1) << e << " " << s.sat.toString() << " " << code;
+          ++carriedSlips;
+        }
+      }
+  }
+  std::size_t msmCorrupted = 0;
+  for (std::size_t i = 99; i < spans.size(); i += 100) msmCorrupted += spans[i].messageNumber != 1019;
+  EXPECT_EQ(fewerSignals, msmCorrupted);
+  EXPECT_EQ(intact + fewerSignals + epochsWithCarriedSlips, full.epochs.size());
+  EXPECT_LE(epochsWithCarriedSlips, msmCorrupted);
+  EXPECT_GE(carriedSlips, epochsWithCarriedSlips);
+  std::cout << "[ measured ] " << spans.size() << " frames, " << corrupted << " corrupted (" << msmCorrupted
+            << " MSM, " << lastOfEpoch << " the last of an epoch); " << intact << " of " << full.epochs.size()
+            << " epochs intact, " << fewerSignals << " with fewer signals, " << carriedSlips
+            << " slip flags carried to the next epoch; warnings " << warnings.count("rtcm3") << "\n";
+  EXPECT_EQ(warnings.count("rtcm3"), corrupted + lastOfEpoch);
+}
+
+TEST_F(Rtcm3Longmont, AnyChunkingGivesTheSameDecoding) {
+  const auto bytes = readBytes(rtcmPath_);
+  const Rtcm3Log whole = decodeRtcm3Bytes(bytes, "walk.rtcm3", kWalkDay);
+  std::mt19937 rng(3);
+  Rtcm3Decoder decoder("walk.rtcm3", kWalkDay);
+  for (std::size_t i = 0; i < bytes.size();) {
+    const std::size_t n = std::min<std::size_t>(1 + rng() % 700, bytes.size() - i);
+    decoder.feed(bytes.data() + i, n);
+    i += n;
+  }
+  decoder.finish();
+  ASSERT_EQ(decoder.log().epochs.size(), whole.epochs.size());
+  for (std::size_t e = 0; e < whole.epochs.size(); ++e)
+    EXPECT_TRUE(sameEpoch(decoder.log().epochs[e], whole.epochs[e])) << e;
+  EXPECT_EQ(decoder.log().nav.kepler.size(), whole.nav.kepler.size());
 }
 
 }  // namespace
