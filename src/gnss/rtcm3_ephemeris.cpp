@@ -79,4 +79,67 @@ bool decodeRtcm3GpsEphemeris(const std::vector<std::uint8_t>& payload, const Gps
   return true;
 }
 
+bool decodeRtcm3BeidouEphemeris(const std::vector<std::uint8_t>& payload, const GpsTime& approximate,
+                                KeplerEphemeris& e, std::string& problem) {
+  detail::BitReader r(payload);
+  e = KeplerEphemeris{};
+  r.skip(12);                                                 // DF002
+  const int prn = static_cast<int>(r.u(6));                   // DF488
+  const int truncatedWeek = static_cast<int>(r.u(13));        // DF489, BDT week mod 8192
+  e.accuracy = gpsUraMetres(static_cast<int>(r.u(4)));        // DF490 URAI (the GPS URA table)
+  e.idot = sc(r.s(14), -43) * kSemicircle;                    // DF491
+  e.iode = static_cast<double>(r.u(5));                       // DF492 AODE
+  const double tocSeconds = static_cast<double>(r.u(17)) * 8.0;  // DF493, BDT
+  e.af2 = sc(r.s(11), -66);                                   // DF494
+  e.af1 = sc(r.s(22), -50);                                   // DF495
+  e.af0 = sc(r.s(24), -33);                                   // DF496
+  e.iodc = static_cast<double>(r.u(5));                       // DF497 AODC
+  e.crs = sc(r.s(18), -6);                                    // DF498
+  e.deltaN = sc(r.s(16), -43) * kSemicircle;                  // DF499
+  e.m0 = sc(r.s(32), -31) * kSemicircle;                      // DF500
+  e.cuc = sc(r.s(18), -31);                                   // DF501
+  e.e = sc(r.u(32), -33);                                     // DF502
+  e.cus = sc(r.s(18), -31);                                   // DF503
+  e.sqrtA = sc(r.u(32), -19);                                 // DF504
+  e.toeSeconds = static_cast<double>(r.u(17)) * 8.0;          // DF505, BDT
+  e.cic = sc(r.s(18), -31);                                   // DF506
+  e.omega0 = sc(r.s(32), -31) * kSemicircle;                  // DF507
+  e.cis = sc(r.s(18), -31);                                   // DF508
+  e.i0 = sc(r.s(32), -31) * kSemicircle;                      // DF509
+  e.crc = sc(r.s(18), -6);                                    // DF510
+  e.omega = sc(r.s(32), -31) * kSemicircle;                   // DF511
+  e.omegaDot = sc(r.s(24), -43) * kSemicircle;                // DF512
+  e.tgd1 = sc(r.s(10), 0) * 1e-10;                            // DF513, 0.1 ns
+  e.tgd2 = sc(r.s(10), 0) * 1e-10;                            // DF514
+  e.health = static_cast<double>(r.u(1));                     // DF515 SatH1
+  if (r.overrun()) {
+    problem = "1042 of " + std::to_string(payload.size()) + " bytes is too short (64 needed)";
+    return false;
+  }
+  if (prn < 1 || prn > 63) {
+    problem = "1042 for BeiDou PRN " + std::to_string(prn);
+    return false;
+  }
+  e.sat = {GnssSystem::Beidou, prn};
+  // BDT week nearest the approximate time, then toe's week as for 1019.
+  const GpsTime approxBdt = approximate - kGpsMinusBdtSeconds;
+  const int nearWeek = approxBdt.week() - kBdtWeekOffset;
+  int week = truncatedWeek + 8192 * static_cast<int>(std::lround((nearWeek - truncatedWeek) / 8192.0));
+  double transmission = approxBdt - GpsTime::fromWeekSow(week + kBdtWeekOffset, 0.0);
+  if (e.toeSeconds < transmission - 302400.0) {
+    ++week;
+    transmission -= 604800.0;
+  } else if (e.toeSeconds > transmission + 302400.0) {
+    --week;
+    transmission += 604800.0;
+  }
+  e.week = week;
+  e.transmissionTime = transmission;
+  e.toe = GpsTime::fromWeekSow(week + kBdtWeekOffset, e.toeSeconds) + kGpsMinusBdtSeconds;
+  e.toc = GpsTime::fromWeekSow(week + kBdtWeekOffset, tocSeconds) + kGpsMinusBdtSeconds;
+  if (e.toc - e.toe > 302400.0) e.toc = e.toc - 604800.0;
+  if (e.toc - e.toe < -302400.0) e.toc = e.toc + 604800.0;
+  return true;
+}
+
 }  // namespace slipguard::gnss

@@ -59,7 +59,7 @@ void Rtcm3Decoder::onFrame(const Rtcm3Frame& frame) {
       return;
     }
     ++log_.counts.basePositions;
-  } else if (frame.messageNumber == 1019) {
+  } else if (frame.messageNumber == 1019 || frame.messageNumber == 1042) {
     addEphemeris(frame);
   } else {
     ++log_.counts.other[frame.messageNumber];
@@ -70,7 +70,9 @@ void Rtcm3Decoder::addEphemeris(const Rtcm3Frame& frame) {
   KeplerEphemeris eph;
   std::string problem;
   const GpsTime now = pending_ ? pending_->time : approximate_;
-  if (!decodeRtcm3GpsEphemeris(frame.payload, now, eph, problem)) {
+  const bool ok = frame.messageNumber == 1019 ? decodeRtcm3GpsEphemeris(frame.payload, now, eph, problem)
+                                              : decodeRtcm3BeidouEphemeris(frame.payload, now, eph, problem);
+  if (!ok) {
     ++log_.counts.malformed;
     warn(frame.offset, problem + "; skipped");
     return;

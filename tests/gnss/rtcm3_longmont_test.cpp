@@ -6,6 +6,7 @@
 
 #include "slipguard/core/constants.h"
 #include "slipguard/core/frames.h"
+#include "slipguard/gnss/rinex_nav.h"
 #include "slipguard/gnss/rtcm3_reader.h"
 #include "slipguard/gnss/ubx_reader.h"
 
@@ -60,11 +61,12 @@ const GpsTime kWalkDay = GpsTime::fromCalendar(2025, 8, 28, 12, 0, 0);
 // Runs str2str on `ubx` into `out`. str2str does not stop at the end of a file input, so it runs
 // in the background until its output has stopped growing for a second (at most 60 s), then is
 // ended by its own process id.
-std::string str2strRtcm3(const std::string& ubx, const std::string& dir) {
+std::string str2strRtcm3(const std::string& ubx, const std::string& dir,
+                         const std::string& messages = "1077,1097,1019,1045,1005(10)") {
   const std::string out = dir + "/walk.rtcm3";
   test::writeFile(dir + "/str2str.sh",
                   "str2str -in 'file://" + ubx + "#ubx' -out 'file://" + out +
-                      "#rtcm3' -msg '1077,1097,1019,1045,1005(10)' -p 40.0966 -105.1472 1601 &\n"
+                      "#rtcm3' -msg '" + messages + "' -p 40.0966 -105.1472 1601 &\n"
                       "pid=$!; prev=-1\n"
                       "for i in $(seq 1 120); do\n"
                       "  sleep 0.5; s=$(stat -c %s '" + out + "' 2>/dev/null || echo 0)\n"
@@ -243,6 +245,49 @@ TEST_F(Rtcm3Longmont, GpsEphemerides1019EqualTheUbxDecode) {
             << ubx.nav.kepler.size() << "\n";
   EXPECT_EQ(compared, 4u);
   EXPECT_EQ(rtcm.counts.ephemerides, 11u);
+}
+
+// str2str's 1042 (BeiDou D1/D2 ephemerides, which our UBX decoder does not decode) against
+// convbin's nav file of the same log (RTKLIB's SFRBX decode, written at 12 digits): every
+// record that both hold, field by field; toe / toc in GPST (BDT + 14 s).
+TEST(Rtcm3LongmontBeidou, Ephemerides1042EqualConvbinsNav) {
+  SLIPGUARD_REQUIRE_SHARED(ubx, "longmont_walk/gnss_1730.ubx");
+  SLIPGUARD_REQUIRE_SHARED(navPath, "longmont_walk/gnss_1730.nav");
+  if (!haveStr2str()) GTEST_SKIP() << "RTKLIB's str2str not on PATH (Debian package rtklib)";
+  const std::string rtcmPath = str2strRtcm3(ubx, test::scratchDir(), "1042");
+  WarningLog warnings;
+  const Rtcm3Log rtcm = readRtcm3File(rtcmPath, kWalkDay, &warnings);
+  EXPECT_EQ(warnings.total(), 0u) << warnings.summary();
+  const NavigationData reference = readRinexNav(navPath);
+  std::size_t compared = 0, referenceBeidou = 0;
+  const auto close = [](double a, double b) { return std::abs(a - b) <= 5e-12 * std::abs(b) + 1e-300; };
+  for (const auto& r : reference.kepler) {
+    if (r.sat.system != GnssSystem::Beidou) continue;
+    ++referenceBeidou;
+    const KeplerEphemeris* found = nullptr;
+    for (const auto& o : rtcm.nav.kepler)
+      if (o.sat == r.sat && o.toe == r.toe) found = &o;
+    ASSERT_NE(found, nullptr) << r.sat.toString() << " toe " << r.toe.toCalendarString(0) << " not in the 1042s";
+    const KeplerEphemeris& o = *found;
+    const std::string id = r.sat.toString() + " ";
+    EXPECT_EQ(o.toc, r.toc) << id;
+    const std::vector<std::pair<const char*, std::pair<double, double>>> fields = {
+        {"af0", {o.af0, r.af0}},       {"af1", {o.af1, r.af1}},         {"af2", {o.af2, r.af2}},
+        {"aode", {o.iode, r.iode}},    {"crs", {o.crs, r.crs}},         {"deltaN", {o.deltaN, r.deltaN}},
+        {"m0", {o.m0, r.m0}},          {"cuc", {o.cuc, r.cuc}},         {"e", {o.e, r.e}},
+        {"cus", {o.cus, r.cus}},       {"sqrtA", {o.sqrtA, r.sqrtA}},   {"toe", {o.toeSeconds, r.toeSeconds}},
+        {"cic", {o.cic, r.cic}},       {"omega0", {o.omega0, r.omega0}}, {"cis", {o.cis, r.cis}},
+        {"i0", {o.i0, r.i0}},          {"crc", {o.crc, r.crc}},         {"omega", {o.omega, r.omega}},
+        {"omegaDot", {o.omegaDot, r.omegaDot}}, {"idot", {o.idot, r.idot}}, {"week", {o.week, r.week}},
+        {"accuracy", {o.accuracy, r.accuracy}}, {"health", {o.health, r.health}}, {"tgd1", {o.tgd1, r.tgd1}},
+        {"tgd2", {o.tgd2, r.tgd2}},    {"aodc", {o.iodc, r.iodc}}};
+    for (const auto& [name, v] : fields) EXPECT_TRUE(close(v.first, v.second)) << id << name << ": " << v.first << " vs " << v.second;
+    ++compared;
+  }
+  std::cout << "[ measured ] 1042 messages " << rtcm.counts.ephemerides << ", distinct " << rtcm.nav.kepler.size()
+            << "; convbin's BeiDou records " << referenceBeidou << ", compared " << compared << "\n";
+  EXPECT_EQ(compared, referenceBeidou);
+  EXPECT_GE(compared, 8u);
 }
 
 // Bad streams (no crash, each counted with a clear warning, the rest decoded).

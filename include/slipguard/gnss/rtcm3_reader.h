@@ -1,8 +1,8 @@
 #pragma once
 // An RTCM 3 stream or file to observation epochs and the base position: MSM4-7 of GPS, GLONASS,
 // Galileo, QZSS and BeiDou (rtcm3_msm.h) and 1005 / 1006 (RTCM 10403.3 section 3.5.3: station
-// ARP in ECEF, DF025-DF027, and 1006's antenna height DF028) and GPS ephemerides 1019
-// (rtcm3_ephemeris.h). Epochs are assembled from the
+// ARP in ECEF, DF025-DF027, and 1006's antenna height DF028) and ephemerides 1019 (GPS) and
+// 1042 (BeiDou) (rtcm3_ephemeris.h). Epochs are assembled from the
 // MSM of one epoch time: messages with the same time are merged (the multiple message bit DF393
 // says more of the epoch follow), an epoch is complete when a message of a later time arrives or
 // the stream ends. Frames failing the CRC are counted and skipped (rtcm3_frame.h); a malformed
@@ -34,7 +34,7 @@ struct Rtcm3BasePosition {
 struct Rtcm3MessageCounts {
   std::size_t msm = 0;            // MSM4-7 messages decoded
   std::size_t basePositions = 0;  // 1005 / 1006
-  std::size_t ephemerides = 0;    // 1019 decoded (repeats included)
+  std::size_t ephemerides = 0;    // 1019 / 1042 decoded (repeats included)
   std::size_t repeatedEphemerides = 0;  // of those, the same satellite, IODE and toe as one kept
   std::size_t malformed = 0;      // messages skipped for a bad length or content
   std::size_t outOfOrder = 0;     // MSM of an epoch before the current one, skipped
@@ -48,7 +48,7 @@ struct Rtcm3Log {
   ObservationHeader header;  // codes seen per system, GLONASS channels, first epoch, base position
   std::vector<ObservationEpoch> epochs;
   std::optional<Rtcm3BasePosition> basePosition;  // the latest 1005 / 1006
-  NavigationData nav;  // 1019 GPS ephemerides, each issue once, in order of arrival
+  NavigationData nav;  // 1019 GPS and 1042 BeiDou ephemerides, each issue once, in order of arrival
   Rtcm3StreamStats stream;
   Rtcm3MessageCounts counts;
 };
