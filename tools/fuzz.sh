@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Builds the libFuzzer targets of the RINEX readers the UBX decoder and the Compact RINEX decoder with clang (ASan + UBSan) in build-fuzz/ and
+# Builds the libFuzzer targets of the RINEX readers, the UBX and RTCM 3 decoders and the Compact RINEX decoder with clang (ASan + UBSan) in build-fuzz/ and
 # runs each for SECONDS (default 60), seeded with the first few KB of the shared data's RINEX
 # and UBX files (made at run time; nothing is copied into the repository). Exits non-zero on a crash,
 # a sanitizer report, a leak or a timeout; the offending input is kept in build-fuzz/crashes/.
@@ -20,7 +20,7 @@ fi
 cmake -S "$ROOT" -B "$BUILD" -DCMAKE_CXX_COMPILER="$CXX_FUZZ" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -gline-tables-only" \
   -DSLIPGUARD_FUZZ=ON -DSLIPGUARD_TESTS=OFF >/dev/null
-TARGETS=(fuzz_rinex_obs fuzz_rinex_nav fuzz_ubx fuzz_compact_rinex)
+TARGETS=(fuzz_rinex_obs fuzz_rinex_nav fuzz_ubx fuzz_compact_rinex fuzz_rtcm3)
 cmake --build "$BUILD" -j "$JOBS" --target "${TARGETS[@]}" >/dev/null
 
 # Seed corpora: heads of the real files (header plus a few epochs or records).
@@ -44,6 +44,14 @@ make_seeds nav "$SHARED"/nagoya_static/base.nav "$SHARED"/geonet_0759_3040/07590
   "$SHARED"/sept_3034/SEPT2650.21P "$SHARED"/longmont_walk/gnss_1730.nav
 make_seeds ubx "$SHARED"/longmont_walk/gnss_1730.ubx
 make_seeds compact_rinex "$SHARED"/hatanaka/*.21d "$SHARED"/hatanaka/*.crx
+# RTCM 3 seeds: RTKLIB's str2str of the UBX log where it is installed (str2str does not stop at
+# the end of a file input: timeout ends it once the few-second conversion is done).
+mkdir -p "$BUILD/seeds"
+if command -v str2str >/dev/null && [ -f "$SHARED/longmont_walk/gnss_1730.ubx" ]; then
+  timeout 5 str2str -in "file://$SHARED/longmont_walk/gnss_1730.ubx#ubx" -out "file://$BUILD/seeds/walk.rtcm3#rtcm3" \
+    -msg "1077,1097,1019" >/dev/null 2>&1 || true
+fi
+make_seeds rtcm3 "$BUILD/seeds/walk.rtcm3"
 
 status=0
 mkdir -p "$BUILD/crashes"
