@@ -1,11 +1,16 @@
 // `slipguard convert FORMAT INPUT -o DIR`: the real IMU formats of ../shared/data -> imu.csv +
 // cluster.yaml in the DESIGN.md formats (imu/log_converters.h); `ubx-rinex`: a u-blox UBX log
-// -> RINEX 3.04 observation + navigation files (gnss/ubx_reader.h).
+// -> RINEX 3.04 observation + navigation files (gnss/ubx_reader.h); `rinex-rtcm3`: a RINEX
+// observation file (and optionally a navigation file) -> an RTCM 3 stream of 1005 (the header's
+// approximate position), 1019 (the GPS ephemerides) and MSM7 per epoch (gnss/rtcm3_encoder.h).
 #include "command_registry.h"
 
 #include "slipguard/core/error.h"
 #include "slipguard/gnss/rinex_nav.h"
+#include "slipguard/gnss/rinex_obs_reader.h"
 #include "slipguard/gnss/rinex_obs_writer.h"
+#include "slipguard/gnss/rtcm3_encoder.h"
+#include "slipguard/gnss/rtcm3_frame.h"
 #include "slipguard/gnss/ubx_reader.h"
 #include "slipguard/imu/log_converters.h"
 #include "slipguard/io/atomic_file.h"
@@ -18,7 +23,7 @@ namespace {
 using namespace slipguard;
 
 struct ConvertOptions {
-  std::string format, input, outputDir, tag, positions, start = "0";
+  std::string format, input, nav, outputDir, tag, positions, start = "0";
 };
 
 // UBX -> DIR/<stem>.obs + DIR/<stem>.nav. Both go through temporary files and are renamed only
@@ -47,8 +52,43 @@ void runUbxRinex(const ConvertOptions& o) {
   if (warnings.total()) std::cout << warnings.summary() << "\n";
 }
 
+// RINEX obs [+ nav] -> one RTCM 3 file: 1005 and the 1019s first, then the MSM7 of each epoch.
+void runRinexRtcm3(const ConvertOptions& o) {
+  gnss::RinexObsReader reader(o.input);
+  const gnss::ObservationHeader& header = reader.header();
+  io::AtomicFile out(o.outputDir);
+  std::size_t messages = 0, bytes = 0, ephemerides = 0, epochs = 0;
+  const auto put = [&](const std::vector<std::uint8_t>& message) {
+    const auto frame = gnss::makeRtcm3Frame(message);
+    out.stream().write(reinterpret_cast<const char*>(frame.data()), static_cast<std::streamsize>(frame.size()));
+    ++messages;
+    bytes += frame.size();
+  };
+  if (header.approxPosition.norm() > 0.0) {
+    gnss::Rtcm3BasePosition base;
+    base.ecef = header.approxPosition;
+    put(gnss::encodeRtcm3BasePosition(base, false));
+  }
+  if (!o.nav.empty()) {
+    const gnss::NavigationData nav = gnss::readRinexNav(o.nav);
+    for (const auto& e : nav.kepler)
+      if (e.sat.system == gnss::GnssSystem::Gps) put(gnss::encodeRtcm3GpsEphemeris(e)), ++ephemerides;
+  }
+  gnss::Rtcm3MsmEncoder encoder(0, header.glonassChannels);
+  for (gnss::ObservationEpoch epoch; reader.next(epoch);) {
+    for (const auto& m : encoder.encode(epoch)) put(m);
+    ++epochs;
+  }
+  out.commit();
+  std::cout << "wrote " << o.outputDir << ": " << messages << " RTCM 3 messages (" << bytes << " bytes): " << epochs
+            << " epochs of MSM7, " << ephemerides << " GPS ephemerides (1019)"
+            << (header.approxPosition.norm() > 0.0 ? ", 1005" : "") << "; values not sent " << encoder.dropped()
+            << " (no MSM signal ID, no GLONASS channel, out of range)\n";
+}
+
 void run(const ConvertOptions& o) {
   if (o.format == "ubx-rinex") return runUbxRinex(o);
+  if (o.format == "rinex-rtcm3") return runRinexRtcm3(o);
   WarningLog warnings;
   const GpsTime start = GpsTime::parse(o.start);
   imu::ConvertedLog log;
@@ -69,14 +109,17 @@ void run(const ConvertOptions& o) {
 void setupConvert(CLI::App& app) {
   auto o = std::make_shared<ConvertOptions>();
   CLI::App* cmd = app.add_subcommand("convert", "Convert a real IMU recording into the IMU cluster log + cluster.yaml, "
-                                                 "or a u-blox UBX log into RINEX 3.04 obs + nav (ubx-rinex)");
-  cmd->add_option("format", o->format, "mpu6050 | mimu4444 | longmont | ubx-rinex")
+                                                 "or a u-blox UBX log into RINEX 3.04 obs + nav (ubx-rinex), "
+                                                 "or RINEX obs [+ nav] into RTCM 3 MSM7 + 1019 + 1005 (rinex-rtcm3)");
+  cmd->add_option("format", o->format, "mpu6050 | mimu4444 | longmont | ubx-rinex | rinex-rtcm3")
       ->required()
-      ->check(CLI::IsMember({"mpu6050", "mimu4444", "longmont", "ubx-rinex"}));
-  cmd->add_option("input", o->input, "input file (CSV, data.bin, or a UBX log with RXM-RAWX and RXM-SFRBX)")
+      ->check(CLI::IsMember({"mpu6050", "mimu4444", "longmont", "ubx-rinex", "rinex-rtcm3"}));
+  cmd->add_option("input", o->input, "input file (CSV, data.bin, a UBX log with RXM-RAWX and RXM-SFRBX, or RINEX obs)")
       ->required()
       ->check(CLI::ExistingFile);
-  cmd->add_option("-o,--output", o->outputDir, "output folder")->required();
+  cmd->add_option("nav", o->nav, "RINEX navigation file (rinex-rtcm3: its GPS ephemerides become 1019)")
+      ->check(CLI::ExistingFile);
+  cmd->add_option("-o,--output", o->outputDir, "output folder (rinex-rtcm3: the .rtcm3 file)")->required();
   cmd->add_option("--start-gpst", o->start, "GPST of the first sample, s since 1980-01-06 (mpu6050, mimu4444: no absolute time in the file)");
   cmd->add_option("--tag", o->tag, "RTKLIB time-tag file (longmont; default INPUT.tag)");
   cmd->add_option("--positions", o->positions, "IMU_positions.csv (mimu4444; default: beside the exp_N folder)");

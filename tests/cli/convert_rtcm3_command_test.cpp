@@ -1,0 +1,187 @@
+// `slipguard convert rinex-rtcm3`: nagoya_static's rover.obs + base.nav into RTCM 3 (MSM7, 1019,
+// 1005), decoded by our RTCM 3 decoder and by RTKLIB's `convbin -r rtcm3` (an independent
+// decoder; its RINEX read with our reader), each compared with the input at MSM7 resolution.
+#include "gnss/observation_compare.h"
+#include "test_support.h"
+
+#include "slipguard/gnss/rinex_nav.h"
+#include "slipguard/gnss/rtcm3_msm.h"
+#include "slipguard/gnss/rtcm3_reader.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <map>
+
+using namespace slipguard;
+
+namespace {
+
+struct Comparison {
+  std::size_t values = 0, notSent = 0, notSentSignals = 0, missing = 0, lliDiffer = 0, firstEpochLli = 0, arcOffsetChanges = 0;
+  std::map<char, double> worst;
+};
+
+// `decoded` against `input`: every input value that MSM7 can carry (a signal ID, GLONASS with a
+// channel) must be there, within `tolerance` by kind; carriers up to one integer per arc (the
+// encoder's offset, fixed at each slip flag); LLI equal except on a signal's first epoch, which
+// the decoder flags.
+Comparison compare(const std::vector<gnss::ObservationEpoch>& input, const std::vector<gnss::ObservationEpoch>& decoded,
+                   const std::map<int, int>& channels) {
+  Comparison c;
+  std::map<std::pair<gnss::SatId, std::string>, double> offsets;
+  EXPECT_EQ(decoded.size(), input.size());
+  for (std::size_t e = 0; e < std::min(input.size(), decoded.size()); ++e) {
+    EXPECT_LT(std::abs(decoded[e].time - input[e].time), 1e-6) << e;
+    for (const auto& s : input[e].satellites) {
+      const gnss::SatelliteObservation* d = decoded[e].find(s.sat);
+      for (const auto& [code, v] : s.values) {
+        if (!v.valid()) continue;
+        const bool mapped = gnss::rtcm3MsmSignalId(s.sat.system, code.substr(1)) != 0 &&
+                            (s.sat.system != gnss::GnssSystem::Glonass || code[0] == 'C' || code[0] == 'S' ||
+                             channels.count(s.sat.prn));
+        if (!mapped) {
+          ++c.notSent;
+          if (code[0] != 'X') ++c.notSentSignals;  // other than the receiver channel numbers X1
+          continue;
+        }
+        const gnss::ObservationValue* w = d ? d->find(code) : nullptr;
+        if (!w) {
+          if (c.missing < 5)
+            std::cout << "missing " << input[e].time.toCalendarString(1) << " " << s.sat.toString() << " " << code
+                      << " " << v.value << "\n";
+          ++c.missing;
+          continue;
+        }
+        ++c.values;
+        double diff = w->value - v.value;
+        if (code[0] == 'L') {
+          const auto [it, first] = offsets.try_emplace({s.sat, code}, std::round(diff));
+          if (!first && !(w->lli & 1) && std::round(diff) != it->second) ++c.arcOffsetChanges;
+          it->second = std::round(diff);
+          diff -= it->second;
+          if (w->lli != v.lli && first) ++c.firstEpochLli;
+          if (w->lli != v.lli && !first && c.lliDiffer++ < 5)
+            std::cout << "LLI " << input[e].time.toCalendarString(1) << " " << s.sat.toString() << " " << code
+                      << ": decoded " << int(w->lli) << ", input " << int(v.lli) << "\n";
+        }
+        c.worst[code[0]] = std::max(c.worst[code[0]], std::abs(diff));
+      }
+    }
+  }
+  return c;
+}
+
+void print(const std::string& what, const Comparison& c) {
+  std::cout << "[ measured ] " << what << ": " << c.values << " values, " << c.missing << " missing, " << c.notSent
+            << " not sendable (no MSM signal ID / GLONASS channel), LLI differing " << c.lliDiffer
+            << " (+ " << c.firstEpochLli << " on a signal's first carrier), arc offset changes without a slip "
+            << c.arcOffsetChanges << "; largest |decoded - input|:";
+  for (const auto& [k, w] : c.worst) std::cout << " " << k << " " << w;
+  std::cout << "\n";
+}
+
+}  // namespace
+
+void roundTrip(const std::string& obsPath, const std::string& navPath, const std::string& dir) {
+  const std::string rtcm = dir + "/out.rtcm3";
+  std::string output;
+  ASSERT_EQ(test::runCommand(test::slipguardBinary() + " convert rinex-rtcm3 " + obsPath + " " + navPath + " -o " + rtcm,
+                             &output),
+            0)
+      << output;
+  std::cout << output;
+  const auto input = test::readAllEpochs(obsPath);
+  gnss::RinexObsReader reader(obsPath);
+  const gnss::ObservationHeader header = reader.header();
+
+  // Our decoder.
+  WarningLog warnings;
+  const gnss::Rtcm3Log log = gnss::readRtcm3File(rtcm, GpsTime::fromCalendar(2024, 6, 24, 0, 0, 0), &warnings);
+  EXPECT_EQ(warnings.total(), 0u) << warnings.summary();
+  EXPECT_EQ(log.stream.badCrcs, 0u);
+  Comparison ours = compare(input, log.epochs, header.glonassChannels);
+  print("our decoder", ours);
+  EXPECT_EQ(ours.notSentSignals, 0u);  // only the X1 channel numbers have no MSM field
+  // MSM7 resolution: code 2^-29 ms (0.56 mm) rounded, carrier 2^-31 ms (0.14 mm, 0.0007 L1
+  // cycles) rounded, Doppler 0.0001 m/s (0.0005 Hz at L5), C/N0 1/16 dB-Hz rounded.
+  EXPECT_LE(ours.worst['C'], 0.5 * std::ldexp(1.0, -29) * 1e-3 * 299792458.0 + 1e-6);
+  EXPECT_LT(ours.worst['L'], 0.0005);
+  EXPECT_LT(ours.worst['D'], 0.0003);
+  EXPECT_LE(ours.worst['S'], 1.0 / 32 + 1e-9);
+  EXPECT_EQ(ours.missing, 0u);
+  EXPECT_EQ(ours.lliDiffer, 0u);
+  EXPECT_EQ(ours.arcOffsetChanges, 0u);
+  EXPECT_GT(ours.values, 100000u);
+  ASSERT_TRUE(log.basePosition.has_value());
+  EXPECT_LT((log.basePosition->ecef - header.approxPosition).cwiseAbs().maxCoeff(), 0.5e-4 + 1e-9);
+  // 1019: the GPS records of base.nav at the fields' scale factors (relative 1e-9 covers them all).
+  const gnss::NavigationData nav = gnss::readRinexNav(navPath);
+  std::size_t gpsRecords = 0, matched = 0;
+  for (const auto& r : nav.kepler) {
+    if (r.sat.system != gnss::GnssSystem::Gps) continue;
+    ++gpsRecords;
+    for (const auto& o : log.nav.kepler)
+      if (o.sat == r.sat && o.toe == r.toe && o.iode == r.iode) {
+        ++matched;
+        EXPECT_NEAR(o.sqrtA, r.sqrtA, std::ldexp(1.0, -19));
+        EXPECT_NEAR(o.e, r.e, std::ldexp(1.0, -33));
+        EXPECT_NEAR(o.m0, r.m0, std::ldexp(1.0, -31) * 3.2);
+        EXPECT_NEAR(o.af0, r.af0, std::ldexp(1.0, -31));
+        EXPECT_NEAR(o.omega0, r.omega0, std::ldexp(1.0, -31) * 3.2);
+        EXPECT_EQ(o.toc, r.toc);
+        EXPECT_EQ(o.iodc, r.iodc);
+      }
+  }
+  EXPECT_EQ(matched, gpsRecords);
+  std::cout << "[ measured ] 1019: " << matched << " of " << gpsRecords << " GPS records\n";
+
+  // RTKLIB's convbin as the independent decoder.
+  if (test::runCommand("command -v convbin") != 0) {
+    std::cout << "RTKLIB's convbin not on PATH (Debian package rtklib): its decoding not checked\n";
+    return;
+  }
+  ASSERT_EQ(test::runCommand("cd " + dir + " && convbin -r rtcm3 -tr 2024/06/24 08:20:00 -od -os -o " + dir + "/cb.obs -n " +
+                             dir + "/cb.nav " + rtcm),
+            0);
+  const auto viaConvbin = test::readAllEpochs(dir + "/cb.obs");
+  Comparison rtklib = compare(input, viaConvbin, header.glonassChannels);
+  print("convbin", rtklib);
+  // convbin prints RINEX F14.3: 0.0005 more on every kind; RTKLIB keeps the Doppler as a float
+  // (24-bit mantissa: 0.0005 Hz at 4 kHz), so 0.001 more there.
+  EXPECT_LE(rtklib.worst['C'], 0.5 * std::ldexp(1.0, -29) * 1e-3 * 299792458.0 + 0.0005 + 1e-6);
+  EXPECT_LT(rtklib.worst['L'], 0.0005 + 0.0005);
+  EXPECT_LE(rtklib.worst['D'], 0.001 + 1e-9);
+  EXPECT_LE(rtklib.worst['S'], 1.0 / 32 + 0.0005 + 1e-9);
+  EXPECT_EQ(rtklib.missing, 0u);
+  EXPECT_EQ(rtklib.arcOffsetChanges, 0u);
+  EXPECT_EQ(rtklib.values, ours.values);
+}
+
+TEST(ConvertRtcm3Command, NagoyaRoverAndBaseRoundTripThroughOurDecoderAndConvbin) {
+  SLIPGUARD_REQUIRE_SHARED(rover, "nagoya_static/rover.obs");
+  SLIPGUARD_REQUIRE_SHARED(base, "nagoya_static/base.obs");
+  SLIPGUARD_REQUIRE_SHARED(nav, "nagoya_static/base.nav");
+  const std::string dir = test::scratchDir();
+  std::filesystem::create_directories(dir + "/rover");
+  std::filesystem::create_directories(dir + "/base");
+  {
+    SCOPED_TRACE("rover.obs");
+    roundTrip(rover, nav, dir + "/rover");
+  }
+  {
+    SCOPED_TRACE("base.obs");
+    roundTrip(base, nav, dir + "/base");
+  }
+}
+
+TEST(ConvertRtcm3Command, MissingInputFailsCleanly) {
+  const std::string dir = test::scratchDir();
+  std::string output;
+  EXPECT_NE(test::runCommand(test::slipguardBinary() + " convert rinex-rtcm3 /nonexistent/rover.obs -o " + dir +
+                                 "/x.rtcm3",
+                             &output),
+            0);
+  EXPECT_FALSE(std::filesystem::exists(dir + "/x.rtcm3"));
+}
