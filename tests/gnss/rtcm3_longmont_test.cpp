@@ -77,12 +77,6 @@ std::string str2strRtcm3(const std::string& ubx, const std::string& dir,
   return out;
 }
 
-const ObservationEpoch* findEpoch(const std::vector<ObservationEpoch>& epochs, const GpsTime& t) {
-  const auto it = std::lower_bound(epochs.begin(), epochs.end(), t - 1e-4,
-                                   [](const ObservationEpoch& e, const GpsTime& x) { return e.time < x; });
-  return it != epochs.end() && std::abs(it->time - t) < 1e-4 ? &*it : nullptr;
-}
-
 class Rtcm3Longmont : public ::testing::Test {
  protected:
   void SetUp() override {

@@ -104,7 +104,9 @@ TEST(Rtcm3Msm, SignalIds) {
   for (GnssSystem s : {GnssSystem::Gps, GnssSystem::Glonass, GnssSystem::Galileo, GnssSystem::Qzss, GnssSystem::Beidou})
     for (int id = 1; id <= 32; ++id) {
       const std::string code = rtcm3MsmSignalCode(s, id);
-      if (!code.empty()) EXPECT_EQ(rtcm3MsmSignalId(s, code), id);
+      if (!code.empty()) {
+        EXPECT_EQ(rtcm3MsmSignalId(s, code), id);
+      }
     }
   GnssSystem system;
   int type = 0;
