@@ -347,7 +347,7 @@ bool SessionReader::next(SessionEpoch& out) {
     epoch.baseAgeSeconds = s.pairs->lastBaseAge() > 0 ? s.pairs->lastBaseAge() : r.time - b.time;
     if (options_.realTimeEphemerides) s.store.setReceivedBy(r.time);
     s.lastBaseTime = b.time;
-    checkBasePosition(b);
+    if (s.pairs->lastBaseAge() == 0) checkBasePosition(b);  // the base's own epochs, not interpolated ones
     if (s.previousTime) s.shortestStep = std::min(s.shortestStep, r.time - *s.previousTime);
     s.previousTime = r.time;
     const gnss::SppSolution fix = s.spp->solve(r, s.lastPosition);

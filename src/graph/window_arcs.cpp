@@ -363,9 +363,12 @@ bool WindowSmoother::resolveAmbiguities(const Linearization& lin) {
   std::vector<std::size_t> added;
   for (std::size_t j = 0; j < r.final.fixedIndices.size(); ++j) {
     const DdAmbiguity& dd = dds[static_cast<std::size_t>(r.final.fixedIndices[j])];
-    addHold(dd.arc, dd.refArc, r.final.integers(static_cast<Eigen::Index>(j)));
+    const double integer = r.final.integers(static_cast<Eigen::Index>(j));
+    if (released_.count({dd.arc, dd.refArc, std::llround(integer)})) continue;  // the re-check released it
+    addHold(dd.arc, dd.refArc, integer);
     added.push_back(holds_.size() - 1);
   }
+  if (added.empty()) return false;
   solve();
   // Take the new holds back where the held head carriers do not agree with them.
   std::set<int> heldArcs;

@@ -508,6 +508,7 @@ bool WindowSmoother::recheckHolds() {
   for (auto it = failing.rbegin(); it != failing.rend(); ++it) {
     const Hold& hold = holds_[*it];
     problem_->RemoveResidualBlock(hold.block);
+    released_.insert({hold.arc, hold.refArc, std::llround(hold.integer)});
     for (auto j = joins_.rbegin(); j != joins_.rend(); ++j)
       if (!j->released && j->a == hold.arc && j->b == hold.refArc) {
         j->released = true;

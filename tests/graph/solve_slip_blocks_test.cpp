@@ -68,8 +68,8 @@ TEST(SolveSlipBlocks, TwoHertzTunnelDriveBatchRepairsAtLeastAsManyAsTheWindow) {
 // the window here, which the integrity issue asks to close. What must hold already: no wrong
 // integer and no wrong fix. Measured (36 injected slips on observed carriers, all detected):
 // batch with the cluster 20 repaired exactly, 280 arcs broken where nothing slipped, 93.0 %
-// fixed; GNSS-only 26, 210, 74.8 %; window 35, 36 (and one repair where nothing slipped, on an
-// arc never held), 89.4 %; every fixed DD right (235 / 130 / 403).
+// fixed; GNSS-only 26, 210, 74.8 %; window 35, 35 (and one repair where nothing slipped, on an
+// arc never held), 90.5 %; every fixed DD right (235 / 130 / 403).
 TEST(SolveSlipBlocks, MultipathBurstsLeaveNoWrongIntegerAndAreMeasured) {
   const std::string sim = testSubfolder("sim");
   sim::runSimulation(sim::loadScenario(std::string(SLIPGUARD_SOURCE_DIR) + "/data/sim_drive_2hz_bursts.yaml"), sim);

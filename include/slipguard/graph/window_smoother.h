@@ -50,6 +50,7 @@
 #include <functional>
 #include <map>
 #include <set>
+#include <tuple>
 #include <memory>
 #include <optional>
 #include <vector>
@@ -222,6 +223,7 @@ class WindowSmoother {
     bool released = false;
   };
   std::vector<Join> joins_;  // every join made, in order (classes are rebuilt from them)
+  std::set<std::tuple<int, int, long long>> released_;  // (arc, refArc, integer) the re-check released: not held again
   std::vector<PendingSlip> pending_;
   WindowStatistics stats_;
   int nextIndex_ = 0;
