@@ -77,4 +77,21 @@ double groupDelay(const KeplerEphemeris& eph, const std::string& code) {
   }
 }
 
+void setBroadcastTimes(KeplerEphemeris& e, int week, double transmission, double tocSeconds, int weekOffset,
+                       double toGpstSeconds) {
+  if (e.toeSeconds < transmission - 302400.0) {
+    ++week;
+    transmission -= 604800.0;
+  } else if (e.toeSeconds > transmission + 302400.0) {
+    --week;
+    transmission += 604800.0;
+  }
+  e.week = week;
+  e.transmissionTime = transmission;
+  e.toe = GpsTime::fromWeekSow(week + weekOffset, e.toeSeconds) + toGpstSeconds;
+  e.toc = GpsTime::fromWeekSow(week + weekOffset, tocSeconds) + toGpstSeconds;
+  if (e.toc - e.toe > 302400.0) e.toc = e.toc - 604800.0;
+  if (e.toc - e.toe < -302400.0) e.toc = e.toc + 604800.0;
+}
+
 }  // namespace slipguard::gnss

@@ -111,21 +111,9 @@ GalileoInavDecoder::Result GalileoInavDecoder::addPage(const SatId& sat, const s
   e.health = static_cast<double>(e1bValidity | (e1bHealth << 1) | (e5bValidity << 6) | (e5bHealth << 7));
   // Data sources: bit 0 I/NAV E1-B, bit 9 clock for E5b,E1 (RINEX 3.04 Table A8).
   e.codesOnL2 = 1 + 512;
-  int week = static_cast<int>(w5.unsignedField(73, 12)) + kGstWeekZero;
-  double transmission = static_cast<double>(w5.unsignedField(85, 20));
-  if (e.toeSeconds < transmission - 302400.0) {
-    ++week;
-    transmission -= 604800.0;
-  } else if (e.toeSeconds > transmission + 302400.0) {
-    --week;
-    transmission += 604800.0;
-  }
-  e.week = week;
-  e.transmissionTime = transmission;
-  e.toe = GpsTime::fromWeekSow(week, e.toeSeconds);  // GST seconds are GPST seconds (ICD 5.1.2)
-  e.toc = GpsTime::fromWeekSow(week, tocSeconds);
-  if (e.toc - e.toe > 302400.0) e.toc = e.toc - 604800.0;
-  if (e.toc - e.toe < -302400.0) e.toc = e.toc + 604800.0;
+  // GST seconds are GPST seconds (ICD 5.1.2).
+  setBroadcastTimes(e, static_cast<int>(w5.unsignedField(73, 12)) + kGstWeekZero, static_cast<double>(w5.unsignedField(85, 20)),
+                    tocSeconds);
 
   const Issue issue{e.iode, e.toeSeconds, tocSeconds};
   auto& last = returned_[sat];

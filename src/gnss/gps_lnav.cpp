@@ -113,21 +113,7 @@ GpsLnavDecoder::Result GpsLnavDecoder::addSubframe(const SatId& sat, const std::
   // The week: the 10-bit WN of transmission resolved near the receiver time, then moved to
   // the week of toe (the RINEX week, "to go with TOE") when toe lies across a week boundary
   // from the transmission; the transmission time is then counted from that week.
-  int week = resolveWeekRollover(truncatedWeek, 1024, near);
-  double transmission = tow;
-  if (e.toeSeconds < tow - 302400.0) {
-    ++week;
-    transmission -= 604800.0;
-  } else if (e.toeSeconds > tow + 302400.0) {
-    --week;
-    transmission += 604800.0;
-  }
-  e.week = week;
-  e.transmissionTime = transmission;
-  e.toe = GpsTime::fromWeekSow(week, e.toeSeconds);
-  e.toc = GpsTime::fromWeekSow(week, tocSeconds);
-  if (e.toc - e.toe > 302400.0) e.toc = e.toc - 604800.0;
-  if (e.toc - e.toe < -302400.0) e.toc = e.toc + 604800.0;
+  setBroadcastTimes(e, resolveWeekRollover(truncatedWeek, 1024, near), tow, tocSeconds);
 
   const Issue issue{e.iode, e.iodc, e.toeSeconds, tocSeconds};
   auto& last = returned_[sat];

@@ -1,7 +1,9 @@
 #include "slipguard/gnss/rinex_obs_codes.h"
 
 #include <algorithm>
+#include <map>
 #include <set>
+#include <tuple>
 
 namespace slipguard::gnss {
 
@@ -86,6 +88,26 @@ std::vector<std::string> mapRinex2Codes(char system, const std::vector<std::stri
     mapped.push_back(c3);
   }
   return mapped;
+}
+
+void setObservedTypes(ObservationHeader& header, const std::vector<ObservationEpoch>& epochs) {
+  std::map<char, std::set<std::string>> seen;
+  for (const auto& e : epochs)
+    for (const auto& s : e.satellites)
+      for (const auto& [code, value] : s.values) seen[s.sat.systemChar()].insert(code);
+  static const std::string kinds = "CLDS";
+  const auto rinexOrder = [](const std::string& a, const std::string& b) {
+    return std::make_tuple(a[1], a[2], kinds.find(a[0])) < std::make_tuple(b[1], b[2], kinds.find(b[0]));
+  };
+  header.version = 3.04;
+  header.types.clear();
+  for (const auto& [system, codes] : seen) {
+    std::vector<std::string> ordered(codes.begin(), codes.end());
+    std::sort(ordered.begin(), ordered.end(), rinexOrder);
+    header.types[system] = ordered;
+  }
+  header.fileSystem = header.types.size() == 1 ? header.types.begin()->first : 'M';
+  if (!epochs.empty()) header.firstObservation = epochs.front().time;
 }
 
 }  // namespace slipguard::gnss

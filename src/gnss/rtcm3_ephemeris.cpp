@@ -61,21 +61,8 @@ bool decodeRtcm3GpsEphemeris(const std::vector<std::uint8_t>& payload, const Gps
   e.fitInterval = gpsFitIntervalHours(fitFlag, static_cast<int>(e.iodc));
   // The week: DF076 near the approximate time, then moved to toe's week when toe lies across a
   // week boundary from it (as gps_lnav.cpp does with the transmission time).
-  int week = resolveWeekRollover(truncatedWeek, 1024, approximate);
-  double transmission = approximate - GpsTime::fromWeekSow(week, 0.0);
-  if (e.toeSeconds < transmission - 302400.0) {
-    ++week;
-    transmission -= 604800.0;
-  } else if (e.toeSeconds > transmission + 302400.0) {
-    --week;
-    transmission += 604800.0;
-  }
-  e.week = week;
-  e.transmissionTime = transmission;
-  e.toe = GpsTime::fromWeekSow(week, e.toeSeconds);
-  e.toc = GpsTime::fromWeekSow(week, tocSeconds);
-  if (e.toc - e.toe > 302400.0) e.toc = e.toc - 604800.0;
-  if (e.toc - e.toe < -302400.0) e.toc = e.toc + 604800.0;
+  const int week = resolveWeekRollover(truncatedWeek, 1024, approximate);
+  setBroadcastTimes(e, week, approximate - GpsTime::fromWeekSow(week, 0.0), tocSeconds);
   return true;
 }
 
@@ -124,21 +111,9 @@ bool decodeRtcm3BeidouEphemeris(const std::vector<std::uint8_t>& payload, const 
   // BDT week nearest the approximate time, then toe's week as for 1019.
   const GpsTime approxBdt = approximate - kGpsMinusBdtSeconds;
   const int nearWeek = approxBdt.week() - kBdtWeekOffset;
-  int week = truncatedWeek + 8192 * static_cast<int>(std::lround((nearWeek - truncatedWeek) / 8192.0));
-  double transmission = approxBdt - GpsTime::fromWeekSow(week + kBdtWeekOffset, 0.0);
-  if (e.toeSeconds < transmission - 302400.0) {
-    ++week;
-    transmission -= 604800.0;
-  } else if (e.toeSeconds > transmission + 302400.0) {
-    --week;
-    transmission += 604800.0;
-  }
-  e.week = week;
-  e.transmissionTime = transmission;
-  e.toe = GpsTime::fromWeekSow(week + kBdtWeekOffset, e.toeSeconds) + kGpsMinusBdtSeconds;
-  e.toc = GpsTime::fromWeekSow(week + kBdtWeekOffset, tocSeconds) + kGpsMinusBdtSeconds;
-  if (e.toc - e.toe > 302400.0) e.toc = e.toc - 604800.0;
-  if (e.toc - e.toe < -302400.0) e.toc = e.toc + 604800.0;
+  const int week = truncatedWeek + 8192 * static_cast<int>(std::lround((nearWeek - truncatedWeek) / 8192.0));
+  setBroadcastTimes(e, week, approxBdt - GpsTime::fromWeekSow(week + kBdtWeekOffset, 0.0), tocSeconds, kBdtWeekOffset,
+                    kGpsMinusBdtSeconds);
   return true;
 }
 

@@ -3,6 +3,7 @@
 #include "rtcm3_bits.h"
 #include "slipguard/gnss/rtcm3_ephemeris.h"
 #include "slipguard/core/error.h"
+#include "slipguard/gnss/rinex_obs_codes.h"
 
 #include <algorithm>
 #include <fstream>
@@ -14,11 +15,6 @@ namespace {
 
 constexpr char kCategory[] = "rtcm3";
 
-// RINEX order of a system's codes: by band, then attribute, then C L D S within a signal.
-bool rinexCodeOrder(const std::string& a, const std::string& b) {
-  static const std::string kinds = "CLDS";
-  return std::make_tuple(a[1], a[2], kinds.find(a[0])) < std::make_tuple(b[1], b[2], kinds.find(b[0]));
-}
 
 }  // namespace
 
@@ -166,24 +162,12 @@ void Rtcm3Decoder::finish() {
     warnings_->warn(kCategory, std::to_string(log_.counts.droppedWithoutChannel) +
                                    " GLONASS carriers / Dopplers without a frequency channel; left out",
                     name_);
-  std::map<char, std::set<std::string>> seen;
-  for (const auto& e : log_.epochs)
-    for (const auto& s : e.satellites)
-      for (const auto& [code, value] : s.values) seen[s.sat.systemChar()].insert(code);
-  log_.header.version = 3.04;
-  log_.header.types.clear();
-  for (const auto& [system, codes] : seen) {
-    std::vector<std::string> ordered(codes.begin(), codes.end());
-    std::sort(ordered.begin(), ordered.end(), rinexCodeOrder);
-    log_.header.types[system] = ordered;
-  }
-  log_.header.fileSystem = log_.header.types.size() == 1 ? log_.header.types.begin()->first : 'M';
+  setObservedTypes(log_.header, log_.epochs);
   log_.header.glonassChannels = msm_.glonassChannels();
   if (log_.basePosition) {
     log_.header.approxPosition = log_.basePosition->ecef;
     log_.header.antennaDeltaHen.x() = log_.basePosition->antennaHeight;
   }
-  if (!log_.epochs.empty()) log_.header.firstObservation = log_.epochs.front().time;
 }
 
 Rtcm3Log decodeRtcm3Bytes(const std::vector<std::uint8_t>& bytes, const std::string& name, const GpsTime& approximate,

@@ -1,6 +1,7 @@
 #include "slipguard/gnss/ubx_reader.h"
 
 #include "slipguard/core/error.h"
+#include "slipguard/gnss/rinex_obs_codes.h"
 #include "ubx_fields.h"
 
 #include <algorithm>
@@ -14,12 +15,6 @@ namespace {
 constexpr std::uint8_t kClassRxm = 0x02, kIdRawx = 0x15, kIdSfrbx = 0x13;
 constexpr char kCategory[] = "ubx";
 
-// RINEX order of a system's codes: by band, then attribute, then C L D S within a signal (the
-// order convbin writes).
-bool rinexCodeOrder(const std::string& a, const std::string& b) {
-  static const std::string kinds = "CLDS";
-  return std::make_tuple(a[1], a[2], kinds.find(a[0])) < std::make_tuple(b[1], b[2], kinds.find(b[0]));
-}
 
 }  // namespace
 
@@ -117,21 +112,8 @@ void UbxDecoder::finish() {
     warnings_->warn(kCategory, std::to_string(log_.counts.droppedValues) +
                                    " RXM-RAWX values not finite or beyond 1e9 (RINEX cannot hold them); left out",
                     name_);
-  // Header: the codes seen per system, in RINEX order.
-  std::map<char, std::set<std::string>> seen;
-  for (const auto& e : log_.epochs)
-    for (const auto& s : e.satellites)
-      for (const auto& [code, value] : s.values) seen[s.sat.systemChar()].insert(code);
-  log_.header.version = 3.04;
-  log_.header.types.clear();
-  for (const auto& [system, codes] : seen) {
-    std::vector<std::string> ordered(codes.begin(), codes.end());
-    std::sort(ordered.begin(), ordered.end(), rinexCodeOrder);
-    log_.header.types[system] = ordered;
-  }
-  log_.header.fileSystem = log_.header.types.size() == 1 ? log_.header.types.begin()->first : 'M';
+  setObservedTypes(log_.header, log_.epochs);
   log_.header.glonassChannels = rawx_.glonassChannels();
-  if (!log_.epochs.empty()) log_.header.firstObservation = log_.epochs.front().time;
 }
 
 UbxLog decodeUbxBytes(const std::vector<std::uint8_t>& bytes, const std::string& name, WarningLog* warnings) {

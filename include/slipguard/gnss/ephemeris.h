@@ -79,4 +79,13 @@ struct GlonassEphemeris {
 /// for signals not covered. The corrected code is P - c * groupDelay.
 double groupDelay(const KeplerEphemeris& eph, const std::string& code);
 
+/// A decoded broadcast record's times, from the week and second of week of its transmission and
+/// its toc second, all in the record's own time scale: the week moves to toe's week where toe
+/// lies across a week boundary from the transmission (RINEX's week "to go with TOE"), and the
+/// transmission time is counted from that week; toe and toc on that week, toc within half a
+/// week of toe. `weekOffset` and `toGpstSeconds` map the scale's week and time to GPST (0 for
+/// GPS and Galileo; BeiDou: kBdtWeekOffset and 14 s). Sets week, transmissionTime, toe, toc.
+void setBroadcastTimes(KeplerEphemeris& e, int week, double transmission, double tocSeconds, int weekOffset = 0,
+                       double toGpstSeconds = 0.0);
+
 }  // namespace slipguard::gnss

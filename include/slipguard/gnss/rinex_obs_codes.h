@@ -1,6 +1,8 @@
 #pragma once
 // Observation codes: RINEX 2 two-character codes mapped to RINEX 3 three-character ones, and a
 // check that a RINEX 3 code is one the format defines (RINEX 3.04 section 5.1, table A2-A9).
+#include "slipguard/gnss/types.h"
+
 #include <string>
 #include <vector>
 
@@ -22,5 +24,11 @@ bool isKnownRinex3Code(const std::string& code);
 /// "" and its column is skipped; `unknown` collects those for a warning.
 std::vector<std::string> mapRinex2Codes(char system, const std::vector<std::string>& rinex2Codes,
                                         std::vector<std::string>* unknown = nullptr);
+
+/// A RINEX 3.04 header's observation types from what `epochs` hold: per system the codes seen,
+/// in RINEX order (by band, then attribute, then C L D S within a signal: the order convbin
+/// writes), the file system ('M' for several), and TIME OF FIRST OBS (decoders of binary
+/// streams, which carry no header, write their RINEX with it).
+void setObservedTypes(ObservationHeader& header, const std::vector<ObservationEpoch>& epochs);
 
 }  // namespace slipguard::gnss
