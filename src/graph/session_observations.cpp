@@ -330,7 +330,6 @@ SessionReader::SessionReader(const io::SolveConfig& config, WarningLog& warnings
           return gnss::interpolateBaseEpoch(before, after, t, basePosition, *store);
         },
         kMaxBaseInterpolationGapS);
-    session_.baseInterpolated = true;
   }
   state_ = std::move(state);
 }

@@ -78,8 +78,7 @@ struct ArcBreak {
   int before = -1, after = -1;
   CandidateInfo why;
   bool tried = false;  // its jump went to validation
-  CostFootprint footprint;  // the merged arc's carrier factors: both arcs' epochs
-  int afterFirst = 0, afterLast = 0;  // the later arc's epochs (its carriers shift when merged)
+  CostFootprint footprint;  // the merged arc's carrier factors: both arcs' epochs, split at the later's first
 };
 
 // Every break between consecutive arcs of one satellite and signal, with what caused it.
@@ -95,8 +94,6 @@ std::vector<ArcBreak> arcBreaks(const SessionProblem& problem,
     b.before = before.id;
     b.after = arc.id;
     b.footprint = CostFootprint{arc.sat, arc.code, before.firstEpoch, arc.lastEpoch, arc.firstEpoch};
-    b.afterFirst = arc.firstEpoch;
-    b.afterLast = arc.lastEpoch;
     const double gap = states[static_cast<std::size_t>(arc.firstEpoch)].time - states[static_cast<std::size_t>(before.lastEpoch)].time;
     switch (arc.start) {
       case ArcStart::Split: {
@@ -129,8 +126,10 @@ int applyMerges(Session& session, const std::vector<ArcBreak>& breaks, const std
     const ArcBreak& b = breaks[i];
     const long long total = offset[b.before] + *merge[i];
     offset[b.after] = total;
-    setArcLink(session, b.footprint.sat, b.footprint.signal, b.afterFirst, ArcLink::Continue);
-    if (total != 0) shiftCarrier(session, b.footprint.sat, b.footprint.signal, b.afterFirst, b.afterLast, -static_cast<double>(total));
+    // The later arc: from the footprint's split to its end.
+    const CostFootprint& f = b.footprint;
+    setArcLink(session, f.sat, f.signal, f.splitEpoch, ArcLink::Continue);
+    if (total != 0) shiftCarrier(session, f.sat, f.signal, f.splitEpoch, f.lastEpoch, -static_cast<double>(total));
     ++merges;
   }
   return merges;

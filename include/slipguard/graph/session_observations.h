@@ -108,8 +108,7 @@ struct Session {
   Eigen::Vector3d baseSpp = Eigen::Vector3d::Zero();
   double baseSppOffsetM = std::numeric_limits<double>::quiet_NaN();
   int baseSppEpochs = 0;
-  bool baseInterpolated = false;  // the base records less often: rover epochs between its epochs interpolated
-  std::size_t interpolatedBaseEpochs = 0;
+  std::size_t interpolatedBaseEpochs = 0;  // rover epochs whose base epoch was interpolated (a slower base)
   double interval = 1.0;  // s, the rover's nominal epoch interval
   std::vector<SessionEpoch> epochs;  // paired epochs with at least one double difference
   std::map<char, std::vector<char>> bands;  // system -> bands used, in priority order
