@@ -5,6 +5,7 @@
 #include "slipguard/gnss/rinex_obs_reader.h"
 #include "slipguard/gnss/rinex_obs_writer.h"
 #include "rtklib_reference.h"
+#include "slipguard/io/ambiguity_scoring.h"
 #include "slipguard/sim/scenario.h"
 #include "slipguard/sim/simulator.h"
 #include "solve_test_support.h"
@@ -118,7 +119,7 @@ TEST(SolveBaseRate, SimDriveAWithItsBaseAtThirtySeconds) {
 
 // A 10 Hz rover against a 1 Hz base: the demo drive's first 90 s simulated at 10 Hz (both
 // receivers), the base thinned to every 10th epoch. Every 10 Hz epoch is written and fixed as
-// with the 10 Hz base.
+// with the 10 Hz base, and every fixed DD is the simulator's integer (measured 30 of 30).
 TEST(SolveBaseRate, TenHertzRoverOneHertzBase) {
   const std::string sim = testSubfolder("sim");
   std::string scenario = readFile(std::string(SLIPGUARD_SOURCE_DIR) + "/data/sim_drive.yaml");
@@ -137,6 +138,15 @@ TEST(SolveBaseRate, TenHertzRoverOneHertzBase) {
   EXPECT_EQ(thinned.epochs, full.epochs);
   EXPECT_GE(thinned.fixRate, full.fixRate - 0.01);
   EXPECT_EQ(thinned.wrongFixRate, 0.0);
+  // Integer level: every fixed DD against the simulator's integers (io/ambiguity_scoring.h).
+  const io::AmbiguityTruthTable integers(io::readAmbiguitiesTruthCsv(sim + "/ambiguities_truth.csv"));
+  const auto rows = io::readAmbiguitiesCsv(config.outputDir + "/ambiguities.csv");
+  const io::AmbiguityScore dd = io::scoreFixedDds(
+      rows, io::simulatedDdTruth(integers, io::commonShifts(io::readSlipsCsv(config.outputDir + "/slips.csv"), integers, rows)));
+  std::cout << "  fixed DDs " << dd.fixedDd << ", right " << dd.right << ", wrong " << dd.wrong << "\n";
+  EXPECT_GT(dd.fixedDd, 20u);
+  EXPECT_EQ(dd.wrong, 0u);
+  EXPECT_EQ(dd.unknown, 0u);
   EXPECT_LT(thinned.horizontalRms, full.horizontalRms + 0.001);
 }
 

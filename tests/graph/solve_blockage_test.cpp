@@ -4,8 +4,8 @@
 // than 4 satellites, or of every satellite it may fix, and a 3D sigma within 5 cm
 // (batch_smoother.h step 5). Measured: with 5 satellites left every epoch is fixed, the blocked
 // ones 4.4 mm / 10.7 mm (h / v RMS) from the surveyed point; with 4 left the blocked epochs are
-// float (every DD held, but their sigma is over 5 cm: they are 6.5 cm / 13 cm off) and the rest
-// fixed; the worst fixed epoch 10.1 mm (in the blockage) and 4.0 mm off. With 3 left, the
+// float (every DD held, but their sigma is over 5 cm: they are 6.2 cm / 12.5 cm off) and the rest
+// fixed; the worst fixed epoch 10.1 mm (in the blockage) and 3.3 mm off. With 3 left, the
 // first 100 epochs' float solution is decimetres off (their arcs end at the blockage: 100 s of
 // nearly static geometry) and before the float-vs-integer test (ambiguity_fixing.h) they were
 // written fixed 0.5 m off: a partial set of 5 DDs whose floats lay 10-18 sigmas from their
@@ -85,7 +85,7 @@ TEST(SolveBlockage, FiveHeldSatellitesKeepTheFixFewerDoNotAndNothingIsFixedWrong
   EXPECT_DOUBLE_EQ(four.blocked.fixRate, 0.0);
   EXPECT_NEAR(four.all.fixRate, 241.0 / 301.0, 1e-9);
   EXPECT_GT(four.blocked.horizontalRms, 0.05);  // what a fix there would have promised at mm
-  EXPECT_LT(four.worstFixed, 0.006);  // measured 4.0 mm
+  EXPECT_LT(four.worstFixed, 0.006);  // measured 3.3 mm
   const Blockage three = solveBlocked(dir, 5);
   EXPECT_EQ(three.satellites, 3);
   EXPECT_NEAR(three.all.fixRate, 141.0 / 301.0, 1e-9);
