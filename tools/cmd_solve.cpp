@@ -7,6 +7,8 @@
 #include "slipguard/graph/solve_run.h"
 #include "slipguard/graph/window_run.h"
 #include "slipguard/io/solve_config.h"
+#include "slipguard/io/stop_signal.h"
+#include "slipguard/io/stream_uri.h"
 
 #include <cstdio>
 #include <iostream>
@@ -40,10 +42,18 @@ void runSolveCommand(const SolveCliOptions& o) {
     config.imuSelect = o.imuSelect;
   }
   if (o.realtime && config.mode != "window") throw Error("--realtime needs --mode window (or mode: window)", o.config);
+  const bool live = config.liveInput();
+  if (live && config.mode != "window")
+    throw Error("a live rover or base stream (" + (io::isStreamUri(config.rover) ? config.rover : config.base) +
+                    ") is solved as it comes: use --mode window (or mode: window)",
+                o.config);
+  if (live) io::installStopSignals();  // Ctrl-C ends the run with its summary written
   WarningLog warnings;
   const bool window = config.mode == "window";
+  // Status lines: --realtime prints them on stdout; a live stream's run on stderr.
+  std::ostream* status = o.realtime ? &std::cout : live ? &std::cerr : nullptr;
   const graph::SolveRunReport r =
-      window ? graph::runWindowSolve(config, warnings, {o.realtime, o.realtime ? &std::cout : nullptr})
+      window ? graph::runWindowSolve(config, warnings, {o.realtime, status})
              : graph::runSolve(config, warnings, cli::progressFor("solve"));
   const std::size_t gnssEpochs = r.epochs - r.bridgedEpochs;
   std::printf("solve: %zu epochs: %zu fixed (%.1f %%), %zu float, %zu code only", gnssEpochs, r.fixedEpochs,
@@ -98,6 +108,20 @@ void setupSolve(CLI::App& app) {
   cmd->add_flag("--realtime", o->realtime,
                 "Window mode: pace the input at its own epoch rate and print each epoch's solution (a live demo)");
   cmd->add_flag("--plots", o->plots, "Also write solution.png (tools/plot_solution.py, needs python3-matplotlib)");
+  cmd->footer(
+      "Streams (window mode): rover: and base: may be a URI instead of RINEX files:\n"
+      "  PATH | file://PATH   a recorded RTCM 3 / UBX file (RINEX files as always)\n"
+      "  -                    standard input\n"
+      "  tcp://HOST:PORT      a TCP client\n"
+      "  ntrip://[USER:PASSWORD@]HOST[:PORT]/MOUNT    NTRIP 2 client (ntrip1:// for NTRIP 1), Basic auth\n"
+      "  serial://DEVICE[:BAUD]                       e.g. serial:///dev/ttyUSB0:115200 (8N1, raw)\n"
+      "rover_format / base_format: rtcm3 | ubx | rinex (default: told by the first bytes). Lost streams are\n"
+      "reopened with back-off (a data gap, warned stream_gap); CRC failures are counted and skipped.\n"
+      "base_wait_s (0.5): wait for the base epoch of a rover epoch, then use the newest base epoch up to\n"
+      "max_base_age_s (30) old; stream_timeout_s: end when the rover is silent that long (0: never;\n"
+      "Ctrl-C ends the run too). output: [tcp://[HOST]:PORT] serves each epoch to any number of clients as\n"
+      "output_format: nmea (GGA + RMC, default) or pos (.pos lines); status lines (fix, satellites, age of the\n"
+      "base, latency) go to stderr. summary.json \"streams\" counts bytes, frames, CRC failures and gaps.");
   cmd->callback([o] { runSolveCommand(*o); });
 }
 

@@ -1,5 +1,6 @@
 #include "slipguard/gnss/rtcm3_reader.h"
 
+#include "decoded_epochs.h"
 #include "rtcm3_bits.h"
 #include "slipguard/gnss/rtcm3_ephemeris.h"
 #include "slipguard/core/error.h"
@@ -109,6 +110,7 @@ void Rtcm3Decoder::addMsm(const Rtcm3MsmMessage& message, std::uint64_t offset) 
       for (const auto& [code, v] : s.values) it->values[code] = v;
   }
   pendingMoreFollow_ = message.moreFollow;
+  if (eager_ && !pendingMoreFollow_) completeEpoch();
 }
 
 void Rtcm3Decoder::completeEpoch() {
@@ -169,6 +171,8 @@ void Rtcm3Decoder::finish() {
     log_.header.antennaDeltaHen.x() = log_.basePosition->antennaHeight;
   }
 }
+
+std::vector<ObservationEpoch> Rtcm3Decoder::takeEpochs() { return detail::takeDecodedEpochs(log_.epochs, lastHandedOver_); }
 
 Rtcm3Log decodeRtcm3Bytes(const std::vector<std::uint8_t>& bytes, const std::string& name, const GpsTime& approximate,
                           WarningLog* warnings) {

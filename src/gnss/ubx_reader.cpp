@@ -2,6 +2,7 @@
 
 #include "slipguard/core/error.h"
 #include "slipguard/gnss/rinex_obs_codes.h"
+#include "decoded_epochs.h"
 #include "ubx_fields.h"
 
 #include <algorithm>
@@ -56,6 +57,8 @@ void UbxDecoder::onFrame(const UbxFrame& frame) {
     ++log_.counts.other;
   }
 }
+
+std::vector<ObservationEpoch> UbxDecoder::takeEpochs() { return detail::takeDecodedEpochs(log_.epochs, lastHandedOver_); }
 
 // RXM-SFRBX (Interface Description 3.15.4): gnssId, svId, sigId (version 2), freqId,
 // numWords, chn, version, reserved, then numWords 32-bit words.

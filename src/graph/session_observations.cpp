@@ -11,11 +11,13 @@
 #include "slipguard/gnss/ephemeris_store.h"
 #include "slipguard/gnss/geometry_free_screen.h"
 #include "slipguard/gnss/melbourne_wubbena_screen.h"
+#include "slipguard/gnss/observation_stream.h"
 #include "slipguard/gnss/rinex_nav.h"
 #include "slipguard/gnss/rinex_obs_reader.h"
 #include "slipguard/graph/session_antennas.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <optional>
@@ -215,13 +217,29 @@ std::vector<char> bandPriority(char system) {
 // (streaming), the single-point positioning, the differencer and the pre-screens' running state.
 struct SessionReader::State {
   State(const io::SolveConfig& config, WarningLog& warnings)
-      : nav(gnss::readRinexNavFiles(config.nav, &warnings)),
-        store(nav),
-        rover(config.roverPaths(), &warnings),
-        base(config.basePaths(), &warnings) {}
+      : nav(gnss::readRinexNavFiles(config.nav, &warnings)), store(nav) {
+    // RINEX files or RTCM 3 / UBX files and streams (gnss/observation_stream.h). The RTCM week
+    // comes from the navigation files (a replay) or the clock (live).
+    gnss::ObservationStreamOptions o;
+    const auto toe = store.toeSpan();
+    o.approximate = toe ? toe->first : systemGpsTime();
+    o.endAfterIdleS = config.streamTimeoutS;
+    o.headerTimeoutS = config.streamHeaderTimeoutS;
+    o.format = config.roverFormat;
+    rover = gnss::openObservationSource(config.roverPaths(), o, warnings);
+    o.format = config.baseFormat;
+    o.needPosition = !config.basePositionEcef;
+    o.endAfterIdleS = 0;  // the rover ends the run
+    base = gnss::openObservationSource(config.basePaths(), o, warnings);
+  }
+  static GpsTime systemGpsTime() {
+    const auto unix = std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+    const GpsTime t = GpsTime::fromCalendar(1980, 1, 6, 0, 0, 0) + (unix - 315964800.0);
+    return t + gpsMinusUtcSeconds(t);
+  }
   gnss::NavigationData nav;
   gnss::EphemerisStore store;
-  gnss::RinexObsReader rover, base;
+  std::unique_ptr<gnss::ObservationSource> rover, base;
   std::optional<gnss::SinglePointPositioning> spp;
   std::optional<gnss::DoubleDifferencer> differencer;
   std::optional<gnss::GeometryFreeScreen> gfScreen;
@@ -257,7 +275,7 @@ SessionReader::SessionReader(const io::SolveConfig& config, WarningLog& warnings
   State& s = *state;
   if (s.store.keplerCount() == 0)
     throw Error("no GPS/Galileo/BeiDou/QZSS ephemeris in the navigation file(s)", config.nav.front());
-  session_.basePosition = config.basePositionEcef.value_or(s.base.header().approxPosition);
+  session_.basePosition = config.basePositionEcef.value_or(s.base->header().approxPosition);
   session_.basePositionSource = config.basePositionEcef ? "config" : "header";
   if (session_.basePosition.norm() < 1.0)
     throw Error("base position unknown: the base file has no APPROX POSITION XYZ; give base_position_ecef or "
@@ -267,7 +285,7 @@ SessionReader::SessionReader(const io::SolveConfig& config, WarningLog& warnings
     throw Error("base position is not on the Earth (ellipsoidal height " +
                     std::to_string(ecefToGeodetic(session_.basePosition).h) + " m)",
                 config.path);
-  session_.bands = selectBands(s.rover.header(), s.base.header(), config.systems, config.frequencies);
+  session_.bands = selectBands(s.rover->header(), s.base->header(), config.systems, config.frequencies);
   if (session_.bands.empty())
     throw Error("rover and base track no carrier phase in common of the systems " + config.systems, config.rover);
   if (session_.bands.size() == 1 && session_.bands.count('R'))
@@ -275,7 +293,7 @@ SessionReader::SessionReader(const io::SolveConfig& config, WarningLog& warnings
                     "): its ambiguities stay float and the single-point solution that starts the states uses the "
                     "other systems; add G, E, C or J",
                 config.path);
-  session_.interval = s.rover.header().interval > 0 ? s.rover.header().interval : 0.0;
+  session_.interval = s.rover->header().interval > 0 ? s.rover->header().interval : 0.0;
 
   gnss::SppOptions sppOptions;
   sppOptions.systems = sppSystems(config.systems);
@@ -289,13 +307,13 @@ SessionReader::SessionReader(const io::SolveConfig& config, WarningLog& warnings
   ddOptions.codeSigmaA = ddOptions.codeSigmaB = config.codeSigmaM;
   ddOptions.carrierSigmaA = ddOptions.carrierSigmaB = config.carrierSigmaM;
   ddOptions.dopplerSigmaA = ddOptions.dopplerSigmaB = config.dopplerSigmaMps;
-  if (session_.bands.count('R')) ddOptions.glonassChannels = glonassChannels(s.nav, s.rover.header(), s.base.header());
+  if (session_.bands.count('R')) ddOptions.glonassChannels = glonassChannels(s.nav, s.rover->header(), s.base->header());
   s.differencer.emplace(ddOptions);
   s.timeTolerance = ddOptions.timeTolerance;
   gnss::GeometryFreeScreenOptions gfOptions;
   gfOptions.carrierSigmaA = gfOptions.carrierSigmaB = config.carrierSigmaM;
   // Test across the same gaps that keep an arc open (a 30 s file is tested every epoch).
-  gfOptions.maxGap = config.maxGapSeconds > 0 ? config.maxGapSeconds : 1.5 * std::max(s.rover.header().interval, 1.0);
+  gfOptions.maxGap = config.maxGapSeconds > 0 ? config.maxGapSeconds : 1.5 * std::max(s.rover->header().interval, 1.0);
   s.gfScreen.emplace(gfOptions);
   gnss::MelbourneWubbenaScreenOptions mwOptions;
   mwOptions.codeSigmaA = mwOptions.codeSigmaB = config.codeSigmaM;
@@ -309,20 +327,23 @@ SessionReader::SessionReader(const io::SolveConfig& config, WarningLog& warnings
   s.dopplerScreen.emplace(dopplerOptions);
 
   s.baseGeodetic = ecefToGeodetic(session_.basePosition);
-  session_.baseArp = antennaReferencePoint(session_.basePosition, s.base.header());
+  session_.baseArp = antennaReferencePoint(session_.basePosition, s.base->header());
   if (!config.antex.empty()) {
-    s.antennas.emplace(config, s.rover.header(), s.base.header(), warnings);
+    s.antennas.emplace(config, s.rover->header(), s.base->header(), warnings);
     session_.roverAntenna = s.antennas->rover().name();
     session_.baseAntenna = s.antennas->base().name();
     if (s.antennas->rover().found()) session_.roverAntennaUsed = s.antennas->rover().antenna()->name();
     if (s.antennas->base().found()) session_.baseAntennaUsed = s.antennas->base().antenna()->name();
   }
-  s.pairs.emplace(s.rover, s.base, ddOptions.timeTolerance);
+  s.pairs.emplace(*s.rover, *s.base, ddOptions.timeTolerance);
   // A base slower than the rover (a CORS every 5-30 s): the rover epochs between its epochs get
   // the base's observations interpolated (gnss/base_interpolation.h), so every rover epoch is
   // solved and the rover's arcs go on between the base epochs.
-  const double roverInterval = s.rover.header().interval, baseInterval = s.base.header().interval;
-  if (roverInterval > 0 && baseInterval > 1.5 * roverInterval) {
+  const double roverInterval = s.rover->header().interval, baseInterval = s.base->header().interval;
+  // A live base (a stream): held with its age when behind the rover (gnss/double_difference_pairing.h).
+  const bool liveBase = config.liveInput();
+  if (liveBase) s.pairs->liveBase(config.baseWaitS, config.maxBaseAgeS);
+  if ((roverInterval > 0 && baseInterval > 1.5 * roverInterval) || liveBase) {
     const Eigen::Vector3d basePosition = session_.basePosition;
     const gnss::EphemerisStore* store = &s.store;
     s.pairs->interpolateBase(
@@ -425,7 +446,7 @@ bool SessionReader::next(SessionEpoch& out) {
   }
   if (!options_.continueWithoutBase || !s.pairs->baseEnded() || !s.lastBaseTime) return false;
   // The base ended: the rover's epochs go on alone (SPP; the smoother flags them).
-  if (!s.pairs->takeUnpairedRover(r) && !s.rover.next(r)) return false;
+  if (!s.pairs->takeUnpairedRover(r) && !s.rover->next(r)) return false;
   if (session_.roverOnlyEpochs == 0)
     warnings_.warn("base_ended", "the base file ends at " + s.lastBaseTime->toString(1) +
                                      ": the rover's epochs from " + r.time.toString(1) + " on have no corrections");
@@ -477,6 +498,18 @@ void SessionReader::checkBasePosition(const gnss::ObservationEpoch& base, bool l
 }
 
 std::size_t SessionReader::pairsRead() const { return state_->pairs->pairs(); }
+
+std::optional<std::chrono::steady_clock::time_point> SessionReader::lastArrival() const {
+  const auto r = state_->rover->arrivalOfLast(), b = state_->base->arrivalOfLast();
+  if (r && b) return std::max(*r, *b);
+  return r ? r : b;
+}
+
+std::vector<std::pair<std::string, const gnss::ObservationSource*>> SessionReader::sources() const {
+  return {{"rover", state_->rover.get()}, {"base", state_->base.get()}};
+}
+
+std::size_t SessionReader::lateBasePairs() const { return state_->pairs->lateBasePairs(); }
 
 const Session& SessionReader::finish() {
   State& s = *state_;

@@ -6,6 +6,8 @@
 #include "slipguard/graph/imu_stream.h"
 #include "slipguard/graph/solve_outputs.h"
 #include "slipguard/graph/window_smoother.h"
+#include "slipguard/gnss/observation_stream.h"
+#include "slipguard/io/live_output.h"
 #include "slipguard/io/atomic_file.h"
 #include "slipguard/io/pos_file.h"
 
@@ -58,13 +60,15 @@ std::vector<std::string> posHeader(const io::SolveConfig& config, const std::str
   return h;
 }
 
-void printLive(std::ostream& out, const EpochSolution& e, double latency) {
+// One status line per epoch: fix, satellites, fixed / carrier DDs, sigmas, ratio, the age of the
+// base epoch used and the latency from the epoch's records in to its line out.
+void printLive(std::ostream& out, const EpochSolution& e, double age, double latency) {
   const Eigen::Matrix3d c = enuCovariance(e);
-  const char* status = e.quality == 1 ? "FIX  " : e.quality == 2 ? "FLOAT" : "CODE ";
-  char buf[160];
-  std::snprintf(buf, sizeof buf, "%s  %s  ns %2d  dd %3d/%3d  sd e/n/u %.3f %.3f %.3f m  ratio %5.1f  %6.2f ms\n",
+  const char* status = e.quality == 1 ? "FIX  " : e.quality == 2 ? "FLOAT" : e.quality == 7 ? "IMU  " : e.quality == 5 ? "SINGLE" : "CODE ";
+  char buf[200];
+  std::snprintf(buf, sizeof buf, "%s  %s  ns %2d  dd %3d/%3d  sd e/n/u %.3f %.3f %.3f m  ratio %5.1f  age %4.1f s  %6.2f ms\n",
                 e.time.toCalendarString(1).c_str(), status, e.satellites, e.fixedDds, e.carrierDds,
-                std::sqrt(c(0, 0)), std::sqrt(c(1, 1)), std::sqrt(c(2, 2)), e.ratio, 1e3 * latency);
+                std::sqrt(c(0, 0)), std::sqrt(c(1, 1)), std::sqrt(c(2, 2)), e.ratio, age, 1e3 * latency);
   out << buf << std::flush;
 }
 
@@ -95,6 +99,29 @@ void writeWindowArcs(std::ostream& out, const WindowSmoother& smoother) {
   }
 }
 
+// Per stream input (gnss/observation_stream.h): bytes, frames, CRC failures, connections, gaps.
+io::JsonObject streamSummary(const SessionReader& reader) {
+  io::JsonObject out;
+  for (const auto& [role, source] : reader.sources()) {
+    const auto* stream = dynamic_cast<const gnss::ObservationStream*>(source);
+    if (!stream) continue;
+    const gnss::ObservationStreamStats s = stream->stats();
+    out.add(role, io::JsonObject()
+                      .add("source", stream->name())
+                      .add("format", s.format)
+                      .add("bytes", s.bytes)
+                      .add("frames", s.frames)
+                      .add("bad_frames", s.badFrames)
+                      .add("epochs", s.epochs)
+                      .add("connections", s.connections)
+                      .add("connections_lost", s.losses)
+                      .add("gaps", s.gaps)
+                      .add("longest_gap_s", s.longestGapS));
+  }
+  if (!out.empty()) out.add("late_base_pairs", reader.lateBasePairs());
+  return out;
+}
+
 }  // namespace
 
 SolveRunReport runWindowSolve(const io::SolveConfig& config, WarningLog& warnings, const WindowRunOptions& run) {
@@ -105,6 +132,9 @@ SolveRunReport runWindowSolve(const io::SolveConfig& config, WarningLog& warning
   mallopt(M_TRIM_THRESHOLD, 256 << 20);
   mallopt(M_MMAP_THRESHOLD, 64 << 20);
   mallopt(M_TOP_PAD, 16 << 20);
+  // output: tcp:// servers listen from the start, so clients can connect while the streams start.
+  std::optional<io::LiveOutput> live;
+  if (!config.outputs.empty()) live.emplace(config.outputs, config.outputFormat);
   SessionReaderOptions readerOptions;
   readerOptions.continueWithoutBase = true;  // a base that stops: the rover goes on
   readerOptions.realTimeEphemerides = true;  // each epoch with the ephemerides broadcast by then
@@ -158,8 +188,9 @@ SolveRunReport runWindowSolve(const io::SolveConfig& config, WarningLog& warning
     record.age = age;
     io::writePosRecord(headFile, record, io::PosFormat::LatLonHeight);
     headFile.flush();
+    if (live) live->write(record);
     latency.push_back(seconds);
-    if (run.live) printLive(*run.live, e, seconds);
+    if (run.live) printLive(*run.live, e, age, seconds);
   };
   // One epoch through the window: first, in an IMU session, a state at every missing epoch of a
   // GNSS gap up to max_imu_bridge_s (the IMU alone: Q 7); `readAt` is when its records were read.
@@ -248,7 +279,9 @@ SolveRunReport runWindowSolve(const io::SolveConfig& config, WarningLog& warning
     if (imu) imu->advanceTo(epoch.time);
     const auto imuSpent = Clock::now() - imuStart;
     imuStreamSeconds += std::chrono::duration<double>(imuSpent).count();
-    const auto readAt = run.realtime ? Clock::now() - imuSpent : t0 + imuSpent;
+    // A live stream's epoch is "in" when its last byte (of rover and base) arrived.
+    const auto arrival = reader.lastArrival();
+    const auto readAt = arrival ? *arrival + imuSpent : run.realtime ? Clock::now() - imuSpent : t0 + imuSpent;
     if (imu && !imu->inside(epoch.time)) {
       warnings.warn(kWarnOutsideImuSpan, "GNSS epoch " + epoch.time.toString(1) + " is outside the IMU log's span " +
                                              imu->first().toString(1) + " to " +
@@ -371,6 +404,7 @@ SolveRunReport runWindowSolve(const io::SolveConfig& config, WarningLog& warning
                           .add("total_s", since(start)))
       .add("warnings", warningCounts);
   if (!config.antex.empty()) j.add("antennas", antennaSummary(session, config));
+  if (const io::JsonObject streams = streamSummary(reader); !streams.empty()) j.add("streams", streams);
   summaryFile.stream() << j.str() << "\n";
   headGuard.keep = true;
   laggedFile.commit();

@@ -139,42 +139,48 @@ std::string nmeaChecksum(const std::string& body) {
 
 std::string nmeaSentence(const std::string& body) { return "$" + body + "*" + nmeaChecksum(body); }
 
-void writeNmea(std::ostream& out, const std::vector<PosRecord>& records) {
+void writeNmeaEpoch(std::ostream& out, const PosRecord& r, const PosRecord* neighbour) {
   static const int ggaQuality[] = {0, 4, 5, 2, 2, 1, 1};
   static const char rmcMode[] = {'N', 'R', 'F', 'D', 'D', 'A', 'A'};
-  for (std::size_t i = 0; i < records.size(); ++i) {
-    const PosRecord& r = records[i];
-    const Geodetic g = ecefToGeodetic(r.ecef);
-    const int q = clampQuality(r.quality);
-    const CalendarTime c = utcMillis(r.time);
-    char hms[32], date[16];
-    std::snprintf(hms, sizeof hms, "%02d%02d%06.3f", c.hour, c.minute, c.second);
-    std::snprintf(date, sizeof date, "%02d%02d%02d", c.day, c.month, c.year % 100);
-    char ns = 'N', ew = 'E';
-    const std::string lat = nmeaAngle(g.lat * kRadToDeg, 2, 'N', 'S', ns);
-    const std::string lon = nmeaAngle(g.lon * kRadToDeg, 3, 'E', 'W', ew);
-    char gga[256];
-    std::snprintf(gga, sizeof gga, "GPGGA,%s,%s,%c,%s,%c,%d,%02d,,%.3f,M,0.000,M,%s,", hms, lat.c_str(), ns, lon.c_str(),
-                  ew, ggaQuality[q], std::min(r.satellites, 99), g.h, q <= 2 && r.age > 0 ? format("%.1f", r.age, 0, 0).c_str() : "");
-    out << nmeaSentence(gga) << "\r\n";
-    // Speed over ground and course from the neighbouring epochs (horizontal ENU difference).
-    std::string speed, course;
-    if (records.size() > 1) {
-      const std::size_t a = i > 0 ? i - 1 : i, b = i > 0 ? i : i + 1;
-      const double dt = records[b].time - records[a].time;
-      if (dt > 0) {
-        const Eigen::Vector3d enu = ecefToEnu(records[b].ecef, records[a].ecef);
-        const double knots = std::hypot(enu.x(), enu.y()) / dt * 3600.0 / 1852.0;
-        double deg = std::atan2(enu.x(), enu.y()) * kRadToDeg;
-        if (deg < 0) deg += 360.0;
-        speed = format("%.3f", knots, 0, 0);
-        course = format("%.2f", deg, 0, 0);
-      }
+  const Geodetic g = ecefToGeodetic(r.ecef);
+  const int q = clampQuality(r.quality);
+  const CalendarTime c = utcMillis(r.time);
+  char hms[32], date[16];
+  std::snprintf(hms, sizeof hms, "%02d%02d%06.3f", c.hour, c.minute, c.second);
+  std::snprintf(date, sizeof date, "%02d%02d%02d", c.day, c.month, c.year % 100);
+  char ns = 'N', ew = 'E';
+  const std::string lat = nmeaAngle(g.lat * kRadToDeg, 2, 'N', 'S', ns);
+  const std::string lon = nmeaAngle(g.lon * kRadToDeg, 3, 'E', 'W', ew);
+  char gga[256];
+  std::snprintf(gga, sizeof gga, "GPGGA,%s,%s,%c,%s,%c,%d,%02d,,%.3f,M,0.000,M,%s,", hms, lat.c_str(), ns, lon.c_str(),
+                ew, ggaQuality[q], std::min(r.satellites, 99), g.h, q <= 2 && r.age > 0 ? format("%.1f", r.age, 0, 0).c_str() : "");
+  out << nmeaSentence(gga) << "\r\n";
+  // Speed over ground and course between the two epochs (horizontal ENU difference).
+  std::string speed, course;
+  if (neighbour) {
+    const PosRecord& a = neighbour->time < r.time ? *neighbour : r;
+    const PosRecord& b = neighbour->time < r.time ? r : *neighbour;
+    const double dt = b.time - a.time;
+    if (dt > 0) {
+      const Eigen::Vector3d enu = ecefToEnu(b.ecef, a.ecef);
+      const double knots = std::hypot(enu.x(), enu.y()) / dt * 3600.0 / 1852.0;
+      double deg = std::atan2(enu.x(), enu.y()) * kRadToDeg;
+      if (deg < 0) deg += 360.0;
+      speed = format("%.3f", knots, 0, 0);
+      course = format("%.2f", deg, 0, 0);
     }
-    char rmc[256];
-    std::snprintf(rmc, sizeof rmc, "GPRMC,%s,A,%s,%c,%s,%c,%s,%s,%s,,,%c", hms, lat.c_str(), ns, lon.c_str(), ew,
-                  speed.c_str(), course.c_str(), date, rmcMode[q]);
-    out << nmeaSentence(rmc) << "\r\n";
+  }
+  char rmc[256];
+  std::snprintf(rmc, sizeof rmc, "GPRMC,%s,A,%s,%c,%s,%c,%s,%s,%s,,,%c", hms, lat.c_str(), ns, lon.c_str(), ew,
+                speed.c_str(), course.c_str(), date, rmcMode[q]);
+  out << nmeaSentence(rmc) << "\r\n";
+}
+
+void writeNmea(std::ostream& out, const std::vector<PosRecord>& records) {
+  for (std::size_t i = 0; i < records.size(); ++i) {
+    // The previous epoch, or for the first the next one.
+    const PosRecord* neighbour = records.size() < 2 ? nullptr : i > 0 ? &records[i - 1] : &records[1];
+    writeNmeaEpoch(out, records[i], neighbour);
   }
 }
 

@@ -3,6 +3,7 @@
 #include "slipguard/core/constants.h"
 #include "slipguard/core/error.h"
 #include "slipguard/core/frames.h"
+#include "slipguard/io/stream_uri.h"
 #include "slipguard/io/yaml.h"
 
 #include <filesystem>
@@ -20,12 +21,26 @@ std::string inputFile(const YAML::Node& root, const std::string& key, const std:
   return path;
 }
 
-// One file or a non-empty list of files, each relative to the config and existing.
+// One file or a non-empty list of files, each relative to the config and existing; with
+// `streams`, a stream URI instead (io/stream_uri.h; a file:// one must exist).
 std::vector<std::string> inputFiles(const YAML::Node& root, const std::string& key, const std::string& file,
-                                    const std::string& what) {
+                                    const std::string& what, bool streams = false) {
   const YAML::Node node = root[key];
   if (!node) throw Error("missing key '" + key + "' (" + what + ")", file);
   std::vector<std::string> paths;
+  if (streams && node.IsScalar() && isStreamUri(node.Scalar())) {
+    StreamUri uri;
+    try {
+      uri = parseStreamUri(node.Scalar(), std::filesystem::path(file).parent_path().string());
+    } catch (const Error& e) {
+      throw Error("'" + key + "': " + e.message() + " (" + e.file() + ")", file, lineOf(node));
+    }
+    if (uri.kind == StreamUri::Kind::File) {
+      if (!std::filesystem::is_regular_file(uri.path)) throw Error("'" + key + "': file not found: " + uri.path, file, lineOf(node));
+      return {uri.path};
+    }
+    return {node.Scalar()};
+  }
   if (node.IsScalar()) {
     paths.push_back(inputFile(root, key, file));
   } else if (node.IsSequence() && node.size() > 0) {
@@ -63,6 +78,12 @@ int integer(const YAML::Node& root, const std::string& key, const std::string& f
 
 }  // namespace
 
+bool SolveConfig::liveInput() const {
+  for (const auto& s : {rover, base})
+    if (isStreamUri(s) && parseStreamUri(s).live()) return true;
+  return false;
+}
+
 SolveConfig readSolveConfig(const std::string& path) {
   const YAML::Node root = loadYamlFile(path);
   if (!root.IsMap()) throw Error("expected a YAML map of keys (rover, base, nav, ...)", path);
@@ -71,7 +92,9 @@ SolveConfig readSolveConfig(const std::string& path) {
       "window_s", "systems", "frequencies", "elevation_mask_deg", "output_dir", "code_sigma_m", "carrier_sigma_m",
       "doppler_sigma_mps", "motion_q_horizontal", "motion_q_vertical", "max_gap_s", "ratio_threshold",
       "min_success_rate", "min_fixed_ambiguities", "min_fixed_per_epoch", "max_fixed_sigma_m", "max_iterations",
-      "max_imu_bridge_s", "slip_repair", "slip_false_alarm", "max_slip_repair_gap_s"};
+      "max_imu_bridge_s", "slip_repair", "slip_false_alarm", "max_slip_repair_gap_s", "rover_format", "base_format",
+      "base_wait_s", "max_base_age_s", "stream_timeout_s", "stream_header_timeout_s", "gga_interval_s", "output",
+      "output_format"};
   for (const auto& kv : root) {
     const std::string key = kv.first.as<std::string>();
     if (!known.count(key)) throw Error("unknown key '" + key + "'", path, lineOf(kv.first));
@@ -79,12 +102,46 @@ SolveConfig readSolveConfig(const std::string& path) {
 
   SolveConfig c;
   c.path = path;
-  c.roverFiles = inputFiles(root, "rover", path, "the rover's RINEX observation file or list of files");
-  c.baseFiles = inputFiles(root, "base", path, "the base's RINEX observation file or list of files");
+  c.roverFiles = inputFiles(root, "rover", path, "the rover's RINEX observation file or list of files, or a stream", true);
+  c.baseFiles = inputFiles(root, "base", path, "the base's RINEX observation file or list of files, or a stream", true);
   c.rover = c.roverFiles.front();
   c.base = c.baseFiles.front();
   c.nav = inputFiles(root, "nav", path, "broadcast navigation file or list of files");
 
+  for (const auto& [key, field] : {std::pair{"rover_format", &c.roverFormat}, std::pair{"base_format", &c.baseFormat}}) {
+    if (!root[key]) continue;
+    *field = yamlString(root, key, path);
+    if (*field != "rinex" && *field != "rtcm3" && *field != "ubx")
+      throw Error(std::string("'") + key + "': expected rinex, rtcm3 or ubx, got '" + *field + "'", path, lineOf(root[key]));
+  }
+  c.baseWaitS = root["base_wait_s"] ? yamlDouble(root, "base_wait_s", path) : c.baseWaitS;
+  c.maxBaseAgeS = positive(root, "max_base_age_s", path, c.maxBaseAgeS);
+  c.streamTimeoutS = root["stream_timeout_s"] ? yamlDouble(root, "stream_timeout_s", path) : 0.0;
+  c.streamHeaderTimeoutS = positive(root, "stream_header_timeout_s", path, c.streamHeaderTimeoutS);
+  c.ggaIntervalS = root["gga_interval_s"] ? yamlDouble(root, "gga_interval_s", path) : 0.0;
+  for (const auto& [key, v] : {std::pair{"base_wait_s", c.baseWaitS}, std::pair{"stream_timeout_s", c.streamTimeoutS},
+                               std::pair{"gga_interval_s", c.ggaIntervalS}})
+    if (!(v >= 0)) throw Error(std::string("'") + key + "': must be 0 or more", path, lineOf(root[key]));
+  if (const YAML::Node n = root["output"]) {
+    const auto add = [&](const YAML::Node& o) {
+      if (!o.IsScalar() || o.Scalar().rfind("tcp://", 0) != 0)
+        throw Error("'output': expected tcp://[HOST]:PORT servers (a list)", path, lineOf(o));
+      try {
+        parseStreamUri(o.Scalar());
+      } catch (const Error& e) {
+        throw Error("'output': " + e.message(), path, lineOf(o));
+      }
+      c.outputs.push_back(o.Scalar());
+    };
+    if (n.IsSequence())
+      for (const auto& o : n) add(o);
+    else add(n);
+  }
+  if (root["output_format"]) {
+    c.outputFormat = yamlString(root, "output_format", path);
+    if (c.outputFormat != "nmea" && c.outputFormat != "pos")
+      throw Error("'output_format': expected nmea or pos, got '" + c.outputFormat + "'", path, lineOf(root["output_format"]));
+  }
   if (root["antex"]) c.antex = inputFile(root, "antex", path);
   for (const auto& [key, field] : {std::pair{"rover_antenna", &c.roverAntenna}, std::pair{"base_antenna", &c.baseAntenna}}) {
     if (!root[key]) continue;

@@ -4,6 +4,7 @@
 #include "test_support.h"
 
 #include "slipguard/gnss/double_difference_pairing.h"
+#include "slipguard/gnss/rinex_obs_reader.h"
 
 #include <sstream>
 

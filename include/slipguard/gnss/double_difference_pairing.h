@@ -8,7 +8,12 @@
 // the nearest base epoch held (the interpolator with both ends the same); base epochs without a
 // rover one (a faster base) are passed over. Both files
 // stream: constant memory (the base file is read one epoch ahead of the rover).
-#include "slipguard/gnss/rinex_obs_reader.h"
+// A live base (observation_stream.h) may be behind the rover: the pairing waits at most
+// `baseWait` s for the base epoch of the rover's time, then holds the newest base epoch it has
+// (the interpolator with both ends the same), used with its age up to `maxBaseAge` s; a rover
+// epoch with no base epoch that recent is counted and passed over. It never waits for a base
+// epoch after the rover's (interpolation uses only base epochs already in).
+#include "slipguard/gnss/observation_source.h"
 
 #include <functional>
 
@@ -20,9 +25,15 @@ class EpochPairReader {
   using Interpolator = std::function<ObservationEpoch(const ObservationEpoch&, const ObservationEpoch&, const GpsTime&)>;
 
   /// The readers must outlive this object.
-  EpochPairReader(RinexObsReader& rover, RinexObsReader& base, double tolerance = 0.025);
+  EpochPairReader(ObservationSource& rover, ObservationSource& base, double tolerance = 0.025);
   /// Rover epochs between two base epochs at most `maxGap` s apart get `interpolator`'s epoch.
   void interpolateBase(Interpolator interpolator, double maxGap);
+  /// A live base: wait at most `baseWait` s for the base epoch of a rover epoch's time, then
+  /// hold the newest one (needs the interpolator) if it is at most `maxBaseAge` s old.
+  void liveBase(double baseWait, double maxBaseAge) {
+    baseWait_ = baseWait;
+    maxBaseAge_ = maxBaseAge;
+  }
 
   /// The next rover epoch that has a base epoch; false when either file ends.
   bool next(ObservationEpoch& rover, ObservationEpoch& base);
@@ -40,13 +51,20 @@ class EpochPairReader {
   bool takeUnpairedRover(ObservationEpoch& rover);
   /// Rover epochs passed over for lack of a base epoch at their time.
   std::size_t unmatchedRoverEpochs() const { return unmatched_; }
+  /// Of the pairs, those given an older base epoch because the live base was behind.
+  std::size_t lateBasePairs() const { return late_; }
 
  private:
-  RinexObsReader& rover_;
-  RinexObsReader& base_;
+  void fetchBase(double waitS);
+
+  ObservationSource& rover_;
+  ObservationSource& base_;
   double tolerance_;
   ObservationEpoch baseEpoch_, previousBase_;
   bool haveBase_ = false, havePreviousBase_ = false, baseDone_ = false;
+  bool baseEnded_ = false;  // the base source said End (a file: whenever haveBase_ is false)
+  double baseWait_ = 0, maxBaseAge_ = 0;
+  std::size_t late_ = 0;
   Interpolator interpolator_;
   double maxGap_ = 0;
   double lastBaseAge_ = 0;

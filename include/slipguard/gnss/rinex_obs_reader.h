@@ -20,6 +20,7 @@
 // backwards time) is skipped with a counted warning (WarningLog category "rinex_obs"), and reading goes on at the
 // next epoch. An unknown observation type in the header is kept under its name with a warning.
 #include "slipguard/core/warnings.h"
+#include "slipguard/gnss/observation_source.h"
 #include "slipguard/gnss/rinex_input.h"
 #include "slipguard/gnss/types.h"
 
@@ -31,7 +32,7 @@
 
 namespace slipguard::gnss {
 
-class RinexObsReader {
+class RinexObsReader : public ObservationSource {
  public:
   /// Opens `path` (plain, gzip, compress or Compact RINEX: see rinex_input.h) and reads its
   /// header; throws slipguard::Error if it cannot.
@@ -45,15 +46,16 @@ class RinexObsReader {
   explicit RinexObsReader(const std::vector<std::string>& paths, WarningLog* warnings = nullptr);
   /// Reads from a stream (tests, fuzzing); `name` is used in messages.
   RinexObsReader(std::istream& in, const std::string& name, WarningLog* warnings = nullptr);
-  ~RinexObsReader();
+  ~RinexObsReader() override;
   RinexObsReader(const RinexObsReader&) = delete;
   RinexObsReader& operator=(const RinexObsReader&) = delete;
 
-  const ObservationHeader& header() const { return header_; }
+  const ObservationHeader& header() const override { return header_; }
   /// The next observation epoch (flag 0 or 1); false at the end of the file.
   bool next(ObservationEpoch& epoch);
+  Fetch fetch(ObservationEpoch& epoch, double) override { return next(epoch) ? Fetch::Epoch : Fetch::End; }
 
-  const std::string& name() const { return name_; }
+  const std::string& name() const override { return name_; }
   /// Line number of the last line read (1-based).
   long lineNumber() const { return lineNumber_; }
   WarningLog& warnings() { return *warnings_; }

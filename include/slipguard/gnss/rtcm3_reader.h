@@ -66,6 +66,11 @@ class Rtcm3Decoder {
   void finish();
   const Rtcm3Log& log() const { return log_; }
   Rtcm3Log takeLog() { return std::move(log_); }
+  /// Streaming (gnss/observation_stream.h): the epochs completed since the last call, oldest
+  /// first, so memory stays bounded; with `eager`, an epoch is complete at its message whose
+  /// multiple message bit is clear, not only when the next epoch's first message arrives.
+  std::vector<ObservationEpoch> takeEpochs();
+  void completeOnLastMessage(bool eager) { eager_ = eager; }
 
  private:
   void onFrame(const Rtcm3Frame& frame);
@@ -82,6 +87,8 @@ class Rtcm3Decoder {
   Rtcm3MsmDecoder msm_;
   std::optional<ObservationEpoch> pending_;
   bool pendingMoreFollow_ = false;
+  bool eager_ = false;
+  bool lastHandedOver_ = false;  // log_.epochs holds only the last epoch, already taken
   Rtcm3Log log_;
 };
 

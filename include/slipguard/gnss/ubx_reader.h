@@ -52,6 +52,8 @@ class UbxDecoder {
   void finish();
   const UbxLog& log() const { return log_; }
   UbxLog takeLog() { return std::move(log_); }
+  /// Streaming (gnss/observation_stream.h): the epochs decoded since the last call, oldest first.
+  std::vector<ObservationEpoch> takeEpochs();
 
  private:
   void onFrame(const UbxFrame& frame);
@@ -65,6 +67,7 @@ class UbxDecoder {
   GpsLnavDecoder lnav_;
   GalileoInavDecoder inav_;
   UbxLog log_;
+  bool lastHandedOver_ = false;  // log_.epochs holds only the last epoch, already taken
 };
 
 /// Reads a whole UBX file. Throws slipguard::Error naming the file when it cannot be opened,

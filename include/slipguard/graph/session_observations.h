@@ -18,6 +18,7 @@
 // The slip stage (graph/slip_stage.h) then estimates the jump and repairs it or keeps the break.
 #include "slipguard/core/warnings.h"
 #include "slipguard/gnss/double_difference.h"
+#include "slipguard/gnss/observation_source.h"
 #include "slipguard/gnss/spp.h"
 #include "slipguard/io/progress.h"
 #include "slipguard/io/solve_config.h"
@@ -25,6 +26,7 @@
 #include <Eigen/Core>
 
 #include <array>
+#include <chrono>
 #include <limits>
 #include <map>
 #include <memory>
@@ -162,6 +164,12 @@ class SessionReader {
   /// Base position, bands and interval (known after construction), counts so far; no epochs.
   const Session& session() const { return session_; }
   std::size_t pairsRead() const;
+  /// Live streams: when the later of the last pair's rover and base epochs had fully arrived.
+  std::optional<std::chrono::steady_clock::time_point> lastArrival() const;
+  /// The rover's and the base's source (a RINEX reader or a stream: gnss/observation_stream.h).
+  std::vector<std::pair<std::string, const gnss::ObservationSource*>> sources() const;
+  /// Pairs given an older base epoch because the live base was behind (with its age).
+  std::size_t lateBasePairs() const;
   /// After the last next(): the counts, and the session-level errors of readSession (no common
   /// epoch, no valid ephemeris, no common satellite); returns the session without epochs.
   const Session& finish();

@@ -17,6 +17,7 @@ class JsonObject {
   JsonObject& add(const std::string& key, const char* value) { return add(key, std::string(value)); }
   JsonObject& add(const std::string& key, const JsonObject& value);
   JsonObject& add(const std::string& key, const std::vector<JsonObject>& values);
+  bool empty() const { return entries_.empty(); }
   /// The object as text; `indent` spaces per level (0: one line).
   std::string str(int indent = 2) const;
 

@@ -24,6 +24,8 @@ enum class ExportFormat { Kml, Gpx, Nmea };
 void writeKml(std::ostream& out, const std::vector<PosRecord>& records, const std::string& name);
 void writeGpx(std::ostream& out, const std::vector<PosRecord>& records, const std::string& name);
 void writeNmea(std::ostream& out, const std::vector<PosRecord>& records);
+/// One epoch's GGA + RMC; speed and course from `neighbour` (the epoch before or after; none: empty).
+void writeNmeaEpoch(std::ostream& out, const PosRecord& record, const PosRecord* neighbour);
 
 /// The two hex digits of an NMEA checksum: XOR of the characters between '$' and '*'.
 std::string nmeaChecksum(const std::string& body);

@@ -19,6 +19,19 @@ struct SolveConfig {
   std::string rover, base;
   std::vector<std::string> roverFiles, baseFiles;
   std::vector<std::string> nav;
+  // Streams (io/stream_uri.h): rover and base may be a stream URI instead of files (then one
+  // each); their format rtcm3 | ubx | rinex ("" tells it from the bytes).
+  std::string roverFormat, baseFormat;
+  double baseWaitS = 0.5;     // a live base: wait this long for the base epoch of a rover epoch
+  double maxBaseAgeS = 30.0;  // ... else use the newest base epoch up to this old
+  double streamTimeoutS = 0;  // a live rover silent this long ends the run (0: never; SIGINT ends it too)
+  double streamHeaderTimeoutS = 30.0;  // for a stream's first epochs (and the base's 1005 / 1006)
+  double ggaIntervalS = 0;    // NTRIP: send the latest position as GGA upstream every this many s (0: never)
+  // Live outputs (io/live_output.h): tcp://[HOST]:PORT servers, each line as output_format.
+  std::vector<std::string> outputs;
+  std::string outputFormat = "nmea";  // nmea (GGA + RMC) | pos (solution.pos lines)
+  /// A rover or base is a live stream (not a file): the window mode reads it as it comes.
+  bool liveInput() const;
   // The base antenna's position: from base_position_ecef / _llh, or the base file's APPROX
   // POSITION XYZ where the config says `base_position: header` (one of them must be given: a
   // wrong datum or a forgotten antenna height should not pass unseen; graph::SessionReader
