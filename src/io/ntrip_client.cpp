@@ -102,6 +102,8 @@ class NtripSource : public ByteSource {
       pending_.assign(head.begin() + static_cast<std::ptrdiff_t>(end), head.end());
       return;
     }
+    if (status.rfind("HTTP/1.", 0) == 0 && (status.find(" 401") != std::string::npos || status.find(" 403") != std::string::npos))
+      throw StreamError("the caster refused the user or password for /" + uri.mount + ": '" + status + "'", uri.text, true);
     if (end == std::string::npos && text.rfind("SOURCETABLE", 0) != 0) {
       if (text.empty()) throw StreamError("the caster sent no answer to the request for /" + uri.mount, uri.text, false);
       throw StreamError("the caster's answer is not NTRIP: '" + status + "'", uri.text, false);
@@ -111,8 +113,6 @@ class NtripSource : public ByteSource {
       throw StreamError("the caster has no mountpoint '" + uri.mount + "': it answered '" + status +
                             "' with its source table (mountpoints: " + mountsOf(text) + ")",
                         uri.text, true);
-    if (status.find(" 401") != std::string::npos || status.find(" 403") != std::string::npos)
-      throw StreamError("the caster refused the user or password for /" + uri.mount + ": '" + status + "'", uri.text, true);
     if (status.rfind("HTTP/1.", 0) != 0 || status.find(" 200") == std::string::npos)
       throw StreamError("the caster refused /" + uri.mount + ": '" + status + "'", uri.text, true);
     chunked_ = headers.find("transfer-encoding: chunked") != std::string::npos;

@@ -13,6 +13,7 @@
 #include <future>
 #include <map>
 #include <sstream>
+#include <thread>
 
 namespace slipguard::test {
 namespace {
@@ -123,6 +124,67 @@ TEST(StreamLoopback, NtripCastersGiveTheFileSolutionAndNmeaOut) {
   const std::string status = readFile(c.dir + "/solve.err");
   EXPECT_NE(status.find("FIX"), std::string::npos) << status;
   EXPECT_NE(status.find(" age "), std::string::npos);
+}
+
+// The casters stopped for 10 s and started again with the session's later epochs: the solve
+// reconnects, the gap is flagged (summary.json, a stream_gap warning), the fix comes back, and
+// the run ends on its own (stream_timeout_s) in bounded time.
+TEST(StreamLoopback, CastersStoppedTenSecondsAndRestarted) {
+  SLIPGUARD_REQUIRE_SHARED(nagoya, "nagoya_static");
+  if (!haveStr2str()) GTEST_SKIP() << "RTKLIB str2str not on PATH (Debian package rtklib)";
+  const std::string dir = scratchDir();
+  const GpsTime first = gnss::RinexObsReader(nagoya + "/rover.obs").header().firstObservation;
+  constexpr int kBefore = 12, kOutage = 10, kAfter = 15;
+  for (const std::string who : {"rover", "base"}) {
+    const std::string full = dir + "/" + who + "_full.rtcm3";
+    ASSERT_EQ(runCommand(slipguardBinary() + " convert rinex-rtcm3 " + nagoya + "/" + who + ".obs " + nagoya +
+                         "/base.nav -o " + full),
+              0);
+    ASSERT_EQ(writeTaggedRtcm3(full, dir + "/" + who + "_1.rtcm3", kBefore, 1500, first), kBefore);
+    // After the outage: the epochs from kBefore + kOutage on, as the receivers went on meanwhile.
+    ASSERT_EQ(writeTaggedRtcm3(full, dir + "/" + who + "_2.rtcm3", kAfter, 0, first, kBefore + kOutage), kAfter);
+  }
+  const int roverPort = freeLoopbackPort(), basePort = freeLoopbackPort();
+  const auto caster = [&](const std::string& who, int part, int port) {
+    return std::make_unique<ChildProcess>("exec str2str -in file://" + dir + "/" + who + "_" + std::to_string(part) +
+                                          ".rtcm3::T -out ntripc://:" + std::to_string(port) + "/" + who + " > " +
+                                          dir + "/" + who + "_caster" + std::to_string(part) + ".log 2>&1");
+  };
+  auto rover = caster("rover", 1, roverPort), base = caster("base", 1, basePort);
+  ASSERT_TRUE(waitForListener(roverPort, 2.0) && waitForListener(basePort, 2.0));
+  writeFile(dir + "/live.yaml", "rover: ntrip://127.0.0.1:" + std::to_string(roverPort) + "/rover\nbase: ntrip://127.0.0.1:" +
+                                    std::to_string(basePort) + "/base\nnav: " + nagoya +
+                                    "/base.nav\nbase_position: header\nmode: window\noutput_dir: out\n"
+                                    "stream_timeout_s: 20\n");
+  ChildProcess solve("exec " + slipguardBinary() + " solve " + dir + "/live.yaml > " + dir + "/solve.out 2> " + dir +
+                     "/solve.err");
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500 + 1000 * kBefore + 500));
+  rover.reset();  // killed: the connections drop
+  base.reset();
+  std::this_thread::sleep_for(std::chrono::seconds(kOutage));
+  rover = caster("rover", 2, roverPort);
+  base = caster("base", 2, basePort);
+  const int code = solve.wait(90.0);
+  ASSERT_EQ(code, 0) << readFile(dir + "/solve.err");
+
+  const auto live = byTime(dir + "/out/solution.pos");
+  const GpsTime restart = first + (kBefore + kOutage);
+  int before = 0, after = 0, fixedAfter = 0;
+  for (const auto& [t, r] : live) {
+    (r.time < restart ? before : after) += 1;
+    if (r.time >= restart) fixedAfter += r.quality == 1;
+  }
+  const std::string summary = readFile(dir + "/out/summary.json");
+  std::cout << "before the outage " << before << " epochs, after " << after << " (" << fixedAfter << " fixed)\n"
+            << summary << "\n";
+  EXPECT_EQ(before, kBefore);
+  // The reconnection's back-off (0.5 s doubling to 8 s) may miss the restart's first seconds.
+  EXPECT_GE(after, 5);
+  EXPECT_EQ(fixedAfter, after);
+  EXPECT_GE(jsonNumber(summary, "connections_lost"), 1);
+  EXPECT_GE(jsonNumber(summary, "gaps"), 1);
+  EXPECT_GE(jsonNumber(summary, "stream_gap"), 1);
+  EXPECT_GE(jsonNumber(summary, "longest_gap_s"), kOutage);
 }
 
 }  // namespace

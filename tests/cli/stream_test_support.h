@@ -93,7 +93,7 @@ class ChildProcess {
 /// fraction, then per write uint32 tick ms, uint32 file position before it), each epoch due at
 /// startDelayMs + its time since the first epoch. Returns the epochs written.
 inline int writeTaggedRtcm3(const std::string& in, const std::string& out, int epochs, int startDelayMs,
-                            const GpsTime& approximate) {
+                            const GpsTime& approximate, int skipEpochs = 0) {
   const std::string bytes = readFile(in);
   gnss::Rtcm3Decoder decoder("cut", approximate);
   decoder.completeOnLastMessage(true);
@@ -110,6 +110,11 @@ inline int writeTaggedRtcm3(const std::string& in, const std::string& out, int e
     written += bytes.substr(at, length);
     at += length;
     for (const auto& e : decoder.takeEpochs()) {
+      if (skipEpochs > 0) {  // a later stretch: its epochs from the first kept one on
+        --skipEpochs;
+        written = station;
+        continue;
+      }
       if (!first) first = e.time;
       ends.emplace_back(e.time - *first, written.size());
       if (ends.size() % 5 == 0) written += station;
@@ -180,6 +185,33 @@ inline std::string readTcpUntilClosed(int port, double seconds) {
   }
   ::close(fd);
   return text;
+}
+
+/// Serves `bytes` to the first client of 127.0.0.1:port, then closes; run on a thread.
+inline void serveOnce(int listener, const std::string& bytes) {
+  const int c = ::accept(listener, nullptr, nullptr);
+  if (c < 0) return;
+  std::size_t sent = 0;
+  while (sent < bytes.size()) {
+    const ssize_t n = ::send(c, bytes.data() + sent, bytes.size() - sent, MSG_NOSIGNAL);
+    if (n <= 0) break;
+    sent += static_cast<std::size_t>(n);
+  }
+  ::close(c);
+}
+
+/// A listening socket on 127.0.0.1 (its port in `port`).
+inline int listenLoopback(int& port) {
+  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
+  sockaddr_in a{};
+  a.sin_family = AF_INET;
+  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  ::bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a);
+  ::listen(fd, 4);
+  socklen_t len = sizeof a;
+  ::getsockname(fd, reinterpret_cast<sockaddr*>(&a), &len);
+  port = ntohs(a.sin_port);
+  return fd;
 }
 
 inline bool haveStr2str() { return runCommand("command -v str2str") == 0; }
