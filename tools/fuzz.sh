@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Builds the libFuzzer targets of the RINEX readers, the UBX and RTCM 3 decoders and the Compact RINEX decoder with clang (ASan + UBSan) in build-fuzz/ and
+# Builds the libFuzzer targets of the RINEX readers, the UBX and RTCM 3 decoders, the Compact RINEX decoder and the NTRIP client with clang (ASan + UBSan) in build-fuzz/ and
 # runs each for SECONDS (default 60), seeded with the first few KB of the shared data's RINEX
 # and UBX files (made at run time; nothing is copied into the repository). Exits non-zero on a crash,
 # a sanitizer report, a leak or a timeout; the offending input is kept in build-fuzz/crashes/.
@@ -20,7 +20,7 @@ fi
 cmake -S "$ROOT" -B "$BUILD" -DCMAKE_CXX_COMPILER="$CXX_FUZZ" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -gline-tables-only" \
   -DSLIPGUARD_FUZZ=ON -DSLIPGUARD_TESTS=OFF >/dev/null
-TARGETS=(fuzz_rinex_obs fuzz_rinex_nav fuzz_ubx fuzz_compact_rinex fuzz_rtcm3)
+TARGETS=(fuzz_rinex_obs fuzz_rinex_nav fuzz_ubx fuzz_compact_rinex fuzz_rtcm3 fuzz_ntrip)
 cmake --build "$BUILD" -j "$JOBS" --target "${TARGETS[@]}" >/dev/null
 
 # Seed corpora: heads of the real files (header plus a few epochs or records).
@@ -52,6 +52,12 @@ if command -v str2str >/dev/null && [ -f "$SHARED/longmont_walk/gnss_1730.ubx" ]
     -msg "1077,1097,1019" >/dev/null 2>&1 || true
 fi
 make_seeds rtcm3 "$BUILD/seeds/walk.rtcm3"
+# NTRIP: a caster's answers (NTRIP 1, NTRIP 2 chunked, a source table, a refusal).
+mkdir -p "$BUILD/seeds/ntrip"
+printf 'ICY 200 OK\r\n\323\000\023data' >"$BUILD/seeds/ntrip/icy"
+printf 'HTTP/1.1 200 OK\r\nNtrip-Version: Ntrip/2.0\r\nTransfer-Encoding: chunked\r\n\r\n5\r\nhello\r\n3;x=1\r\nabc\r\n0\r\n\r\n' >"$BUILD/seeds/ntrip/chunked"
+printf 'SOURCETABLE 200 OK\r\nSTR;A;x\r\nENDSOURCETABLE\r\n' >"$BUILD/seeds/ntrip/table"
+printf 'HTTP/1.0 401 Unauthorized\r\n\r\n' >"$BUILD/seeds/ntrip/refused"
 
 status=0
 mkdir -p "$BUILD/crashes"

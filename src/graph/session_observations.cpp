@@ -216,7 +216,7 @@ std::vector<char> bandPriority(char system) {
 // Everything a session reader holds between epochs: the ephemerides, both RINEX readers
 // (streaming), the single-point positioning, the differencer and the pre-screens' running state.
 struct SessionReader::State {
-  State(const io::SolveConfig& config, WarningLog& warnings)
+  State(const io::SolveConfig& config, WarningLog& warnings, const SessionReaderOptions& options)
       : nav(gnss::readRinexNavFiles(config.nav, &warnings)), store(nav) {
     // RINEX files or RTCM 3 / UBX files and streams (gnss/observation_stream.h). The RTCM week
     // comes from the navigation files (a replay) or the clock (live).
@@ -225,6 +225,8 @@ struct SessionReader::State {
     o.approximate = toe ? toe->first : systemGpsTime();
     o.endAfterIdleS = config.streamTimeoutS;
     o.headerTimeoutS = config.streamHeaderTimeoutS;
+    o.bytes.ggaIntervalS = config.ggaIntervalS;
+    o.bytes.gga = options.gga;
     o.format = config.roverFormat;
     rover = gnss::openObservationSource(config.roverPaths(), o, warnings);
     o.format = config.baseFormat;
@@ -271,7 +273,7 @@ static Eigen::Vector3d medianOf(std::vector<Eigen::Vector3d> fixes) {
 
 SessionReader::SessionReader(const io::SolveConfig& config, WarningLog& warnings, const SessionReaderOptions& options)
     : config_(config), options_(options), warnings_(warnings) {
-  auto state = std::make_unique<State>(config, warnings);
+  auto state = std::make_unique<State>(config, warnings, options);
   State& s = *state;
   if (s.store.keplerCount() == 0)
     throw Error("no GPS/Galileo/BeiDou/QZSS ephemeris in the navigation file(s)", config.nav.front());

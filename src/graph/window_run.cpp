@@ -8,6 +8,7 @@
 #include "slipguard/graph/window_smoother.h"
 #include "slipguard/gnss/observation_stream.h"
 #include "slipguard/io/live_output.h"
+#include "slipguard/io/solution_export.h"
 #include "slipguard/io/atomic_file.h"
 #include "slipguard/io/pos_file.h"
 
@@ -17,6 +18,8 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <mutex>
+#include <sstream>
 #include <ostream>
 #include <thread>
 
@@ -138,6 +141,18 @@ SolveRunReport runWindowSolve(const io::SolveConfig& config, WarningLog& warning
   SessionReaderOptions readerOptions;
   readerOptions.continueWithoutBase = true;  // a base that stops: the rover goes on
   readerOptions.realTimeEphemerides = true;  // each epoch with the ephemerides broadcast by then
+  // NTRIP casters that want the rover's position: the latest head solution as GGA (the streams'
+  // threads read it).
+  struct LatestGga {
+    std::mutex mutex;
+    std::string sentence;
+  };
+  auto latestGga = std::make_shared<LatestGga>();
+  if (config.ggaIntervalS > 0)
+    readerOptions.gga = [latestGga] {
+      std::lock_guard<std::mutex> lock(latestGga->mutex);
+      return latestGga->sentence;
+    };
   SessionReader reader(config, warnings, readerOptions);
   // The IMU read as the epochs advance (graph/imu_stream.h); its gaps do not stop the run.
   std::optional<ImuStream> imu;
@@ -189,6 +204,12 @@ SolveRunReport runWindowSolve(const io::SolveConfig& config, WarningLog& warning
     io::writePosRecord(headFile, record, io::PosFormat::LatLonHeight);
     headFile.flush();
     if (live) live->write(record);
+    if (config.ggaIntervalS > 0) {
+      std::ostringstream nmea;
+      io::writeNmeaEpoch(nmea, record, nullptr);
+      std::lock_guard<std::mutex> lock(latestGga->mutex);
+      latestGga->sentence = nmea.str().substr(0, nmea.str().find('\r'));
+    }
     latency.push_back(seconds);
     if (run.live) printLive(*run.live, e, age, seconds);
   };

@@ -45,6 +45,7 @@ std::unique_ptr<ByteSource> openFileSource(const StreamUri& uri) {
 }
 
 int connectTcp(const std::string& host, int port, double timeoutS, const std::string& uri) {
+  if (host.empty() || port == 0) throw StreamError("a client needs HOST:PORT", uri, true);
   addrinfo hints{};
   hints.ai_family = AF_UNSPEC;
   hints.ai_socktype = SOCK_STREAM;

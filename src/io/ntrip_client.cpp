@@ -189,10 +189,14 @@ class NtripSource : public ByteSource {
 
 }  // namespace
 
-std::unique_ptr<ByteSource> openNtripSource(const StreamUri& uri, const ByteSourceOptions& options) {
-  auto source = std::make_unique<NtripSource>(connectTcp(uri.host, uri.port, options.connectTimeoutS, uri.text), options);
+std::unique_ptr<ByteSource> ntripOverSocket(int fd, const StreamUri& uri, const ByteSourceOptions& options) {
+  auto source = std::make_unique<NtripSource>(fd, options);
   source->handshake(uri);
   return source;
+}
+
+std::unique_ptr<ByteSource> openNtripSource(const StreamUri& uri, const ByteSourceOptions& options) {
+  return ntripOverSocket(connectTcp(uri.host, uri.port, options.connectTimeoutS, uri.text), uri, options);
 }
 
 }  // namespace slipguard::io

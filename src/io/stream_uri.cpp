@@ -39,7 +39,7 @@ void hostPort(const std::string& s, int defaultPort, const std::string& text, St
     uri.port = defaultPort;
   } else {
     uri.host = s.substr(0, colon);
-    uri.port = number(s.substr(colon + 1), 1, 65535, "port", text);
+    uri.port = number(s.substr(colon + 1), 0, 65535, "port", text);  // 0: a server's free port
   }
   if (uri.host.size() > 1 && uri.host.front() == '[' && uri.host.back() == ']') uri.host = uri.host.substr(1, uri.host.size() - 2);
 }
@@ -97,7 +97,6 @@ StreamUri parseStreamUri(const std::string& text, const std::string& relativeTo)
   } else {
     throw Error("unknown stream scheme '" + scheme + "://' (file, tcp, ntrip, ntrip1, serial, or - for stdin)", text);
   }
-  if (uri.kind == StreamUri::Kind::Tcp && uri.port == 0) throw Error("expected tcp://HOST:PORT", text);
   return uri;
 }
 

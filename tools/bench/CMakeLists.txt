@@ -35,3 +35,9 @@ if(TARGET window_bench AND TARGET slipguard)
   target_compile_definitions(window_bench PRIVATE SLIPGUARD_BINARY="$<TARGET_FILE:slipguard>")
   add_dependencies(window_bench slipguard)
 endif()
+
+# stream_latency_bench runs str2str casters and slipguard solve on their streams as child processes.
+if(TARGET stream_latency_bench AND TARGET slipguard)
+  target_compile_definitions(stream_latency_bench PRIVATE SLIPGUARD_BINARY="$<TARGET_FILE:slipguard>")
+  add_dependencies(stream_latency_bench slipguard)
+endif()

@@ -26,6 +26,7 @@
 #include <Eigen/Core>
 
 #include <array>
+#include <functional>
 #include <chrono>
 #include <limits>
 #include <map>
@@ -150,6 +151,9 @@ struct SessionReaderOptions {
   /// as a real-time receiver: a satellite waits for its first one (counted warning
   /// kWarnAwaitingEphemeris), a newer toe is taken when it is broadcast, not before.
   bool realTimeEphemerides = false;
+  /// NTRIP streams: the GGA sentence sent upstream every gga_interval_s (called on the
+  /// streams' threads; "" sends none yet).
+  std::function<std::string()> gga;
 };
 
 class SessionReader {

@@ -53,6 +53,10 @@ std::unique_ptr<ByteSource> openTcpSource(const StreamUri& uri, const ByteSource
 std::unique_ptr<ByteSource> openNtripSource(const StreamUri& uri, const ByteSourceOptions& options);
 std::unique_ptr<ByteSource> openSerialSource(const StreamUri& uri);
 
+/// The NTRIP request and the caster's answer over a connected socket `fd` (owned from here on);
+/// for openNtripSource and the fuzzer.
+std::unique_ptr<ByteSource> ntripOverSocket(int fd, const StreamUri& uri, const ByteSourceOptions& options);
+
 /// A connected TCP socket to host:port (numeric or a name), waiting at most `timeoutS`; the
 /// descriptor, or a (non-fatal) StreamError naming `uri`.
 int connectTcp(const std::string& host, int port, double timeoutS, const std::string& uri);
