@@ -34,6 +34,8 @@ find_package(yaml-cpp REQUIRED)
 find_package(CLI11 REQUIRED)
 # gzip (.gz) and Unix compress (.Z) RINEX are read through libarchive (io/compressed_file).
 find_package(LibArchive REQUIRED)
+# Live streams read their bytes on a thread each (io/reconnecting_source, gnss/observation_stream).
+find_package(Threads REQUIRED)
 find_package(Ceres QUIET)
 
 # Shared data (public recordings, independent simulations) lives beside the clone.
@@ -65,7 +67,7 @@ if(TARGET slipguard_core)
   target_include_directories(slipguard_core PUBLIC ${GeographicLib_INCLUDE_DIRS})
   target_compile_definitions(slipguard_core PUBLIC SLIPGUARD_VERSION="${SLIPGUARD_VERSION}")
 endif()
-slipguard_module(io slipguard_core yaml-cpp LibArchive::LibArchive)
+slipguard_module(io slipguard_core yaml-cpp LibArchive::LibArchive Threads::Threads)
 slipguard_module(gnss slipguard_io slipguard_core)
 slipguard_module(imu slipguard_io slipguard_core)
 slipguard_module(ins slipguard_imu slipguard_core)
@@ -118,6 +120,7 @@ file(WRITE ${CMAKE_BINARY_DIR}/slipguardConfig.cmake
   "find_dependency(Eigen3 3.3 NO_MODULE)\n"
   "find_dependency(yaml-cpp)\n"
   "find_dependency(LibArchive)\n"
+  "find_dependency(Threads)\n"
   "${config_ceres}"
   "include(\"\${CMAKE_CURRENT_LIST_DIR}/slipguardTargets.cmake\")\n"
   "set(slipguard_MODULES ${installed_modules})\n")

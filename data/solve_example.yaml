@@ -13,6 +13,18 @@ base_position: header                    # the base file's APPROX POSITION XYZ (
 # base_antenna: "TRM59800.00     SCIS"   # the same for the base
                                          #   Checked against the base's own single-point solution over
                                          #   its first 10 epochs: more than 30 m apart stops the solve.
+# Live streams (window mode; README "Live streams"): rover / base may be a URI instead:
+#   rover: ntrip://user:password@caster.example:2101/MOUNT  (ntrip1:// NTRIP 1), tcp://HOST:PORT,
+#          serial:///dev/ttyUSB0:115200, - (stdin), or a recorded .rtcm3 / .ubx file
+# rover_format: rtcm3                    # rtcm3 | ubx | rinex (default: told by the first bytes)
+# base_format: rtcm3
+# base_wait_s: 0.5                       # wait this long for a live base's epoch, then use the newest
+# max_base_age_s: 30                     #   base epoch up to this old, with its age
+# stream_timeout_s: 0                    # end when the rover is silent this long (0: never; Ctrl-C)
+# stream_header_timeout_s: 30            # for a stream's first two epochs (and a 1005 / 1006)
+# gga_interval_s: 0                      # NTRIP: the latest solution sent upstream as GGA every N s
+# output: [tcp://:9000]                  # the head solution to any number of TCP clients, as
+# output_format: nmea                    #   nmea (GGA + RMC) or pos (solution.pos lines)
 imu: ../demo_out/sim/imu.csv             # IMU cluster log (raw counts); with cluster: the solve
 cluster: ../demo_out/sim/cluster.yaml    #   fuses it and ties the epochs with preintegrated IMU
                                          #   factors (leave both out, or --no-imu: GNSS-only)
