@@ -47,6 +47,7 @@ void runSolveCommand(const SolveCliOptions& o) {
     throw Error("a live rover or base stream (" + (io::isStreamUri(config.rover) ? config.rover : config.base) +
                     ") is solved as it comes: use --mode window (or mode: window)",
                 o.config);
+  if (live && o.realtime) throw Error("--realtime paces files; a live stream comes at its own rate (leave it out)", o.config);
   if (live) io::installStopSignals();  // Ctrl-C ends the run with its summary written
   WarningLog warnings;
   const bool window = config.mode == "window";

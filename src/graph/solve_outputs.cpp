@@ -4,6 +4,7 @@
 #include "slipguard/core/frames.h"
 #include "slipguard/io/atomic_file.h"
 #include "slipguard/io/pos_file.h"
+#include "slipguard/io/stream_uri.h"
 
 #include <charconv>
 #include <cmath>
@@ -171,8 +172,11 @@ void writeAmbiguitiesCsv(std::ostream& out, const SessionProblem& problem, const
 }
 
 std::vector<std::string> inputFilesOf(const io::SolveConfig& config) {
-  std::vector<std::string> files = config.roverPaths();
-  for (const auto& f : config.basePaths()) files.push_back(f);
+  std::vector<std::string> files;
+  // A stream's URI as printed: an NTRIP password masked.
+  const auto add = [&](const std::string& f) { files.push_back(io::isStreamUri(f) ? io::parseStreamUri(f).text : f); };
+  for (const auto& f : config.roverPaths()) add(f);
+  for (const auto& f : config.basePaths()) add(f);
   for (const auto& f : config.nav) files.push_back(f);
   return files;
 }

@@ -18,14 +18,9 @@ struct Fixture {
 
 Fixture prepare(const std::string& nagoya) {
   Fixture f{scratchDir(), nagoya, "", ""};
-  const GpsTime first = gnss::RinexObsReader(nagoya + "/rover.obs").header().firstObservation;
   for (const std::string who : {"rover", "base"}) {
-    const std::string full = f.dir + "/" + who + "_full.rtcm3";
-    EXPECT_EQ(runCommand(slipguardBinary() + " convert rinex-rtcm3 " + nagoya + "/" + who + ".obs " + nagoya +
-                         "/base.nav -o " + full),
-              0);
     (who == "rover" ? f.rover : f.base) = f.dir + "/" + who + ".rtcm3";
-    EXPECT_EQ(writeTaggedRtcm3(full, f.dir + "/" + who + ".rtcm3", 30, 1000, first), 30);
+    EXPECT_EQ(nagoyaRtcm3(nagoya, f.dir, who, f.dir + "/" + who + ".rtcm3", 30, 1000), 30);
   }
   return f;
 }

@@ -29,14 +29,9 @@ LoopbackCase prepare(const std::string& nagoya) {
   LoopbackCase c;
   c.dir = scratchDir();
   c.nagoya = nagoya;
-  const GpsTime first = gnss::RinexObsReader(nagoya + "/rover.obs").header().firstObservation;
   for (const std::string who : {"rover", "base"}) {
-    const std::string full = c.dir + "/" + who + "_full.rtcm3";
-    EXPECT_EQ(runCommand(slipguardBinary() + " convert rinex-rtcm3 " + nagoya + "/" + who + ".obs " + nagoya +
-                         "/base.nav -o " + full),
-              0);
     const std::string cut = c.dir + "/" + who + ".rtcm3";
-    EXPECT_EQ(writeTaggedRtcm3(full, cut, kEpochs, kStartDelayMs, first), kEpochs);
+    EXPECT_EQ(nagoyaRtcm3(nagoya, c.dir, who, cut, kEpochs, kStartDelayMs), kEpochs);
     (who == "rover" ? c.roverRtcm : c.baseRtcm) = cut;
   }
   return c;
@@ -120,6 +115,10 @@ TEST(StreamLoopback, NtripCastersGiveTheFileSolutionAndNmeaOut) {
     ASSERT_EQ(runCommand("gpsbabel -i nmea -f " + c.dir + "/live.nmea -o csv -F -", &csv), 0) << csv;
     EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), kEpochs) << csv;
   }
+  // The solution's header names the streams, the password masked.
+  const std::string pos = readFile(c.dir + "/live_out/solution.pos");
+  EXPECT_NE(pos.find("inp file  : ntrip://test:***@127.0.0.1:"), std::string::npos) << pos.substr(0, 600);
+  EXPECT_EQ(pos.find("secret"), std::string::npos);
   // Status lines on stderr: one per epoch, with the age of the base and the latency.
   const std::string status = readFile(c.dir + "/solve.err");
   EXPECT_NE(status.find("FIX"), std::string::npos) << status;
@@ -136,13 +135,9 @@ TEST(StreamLoopback, CastersStoppedTenSecondsAndRestarted) {
   const GpsTime first = gnss::RinexObsReader(nagoya + "/rover.obs").header().firstObservation;
   constexpr int kBefore = 12, kOutage = 10, kAfter = 15;
   for (const std::string who : {"rover", "base"}) {
-    const std::string full = dir + "/" + who + "_full.rtcm3";
-    ASSERT_EQ(runCommand(slipguardBinary() + " convert rinex-rtcm3 " + nagoya + "/" + who + ".obs " + nagoya +
-                         "/base.nav -o " + full),
-              0);
-    ASSERT_EQ(writeTaggedRtcm3(full, dir + "/" + who + "_1.rtcm3", kBefore, 1500, first), kBefore);
+    ASSERT_EQ(nagoyaRtcm3(nagoya, dir, who, dir + "/" + who + "_1.rtcm3", kBefore, 1500), kBefore);
     // After the outage: the epochs from kBefore + kOutage on, as the receivers went on meanwhile.
-    ASSERT_EQ(writeTaggedRtcm3(full, dir + "/" + who + "_2.rtcm3", kAfter, 0, first, kBefore + kOutage), kAfter);
+    ASSERT_EQ(nagoyaRtcm3(nagoya, dir, who, dir + "/" + who + "_2.rtcm3", kAfter, 0, kBefore + kOutage), kAfter);
   }
   const int roverPort = freeLoopbackPort(), basePort = freeLoopbackPort();
   const auto caster = [&](const std::string& who, int part, int port) {

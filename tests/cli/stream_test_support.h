@@ -3,8 +3,10 @@
 // killed (RTKLIB str2str casters, the solve), RTCM 3 files cut to N epochs with an RTKLIB time
 // tag (so str2str -in file://F::T replays them at their own rate), and a TCP client that
 // collects what a server sends.
+#include "loopback_sockets.h"
 #include "test_support.h"
 
+#include "slipguard/gnss/rinex_obs_reader.h"
 #include "slipguard/gnss/rtcm3_reader.h"
 
 #include <chrono>
@@ -201,20 +203,18 @@ inline void serveOnce(int listener, const std::string& bytes) {
   ::close(c);
 }
 
-/// A listening socket on 127.0.0.1 (its port in `port`).
-inline int listenLoopback(int& port) {
-  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
-  sockaddr_in a{};
-  a.sin_family = AF_INET;
-  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  ::bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a);
-  ::listen(fd, 4);
-  const timeval bound{10, 0};  // accept() gives up after 10 s: a failed test never hangs on it
-  ::setsockopt(fd, SOL_SOCKET, SO_RCVTIMEO, &bound, sizeof bound);
-  socklen_t len = sizeof a;
-  ::getsockname(fd, reinterpret_cast<sockaddr*>(&a), &len);
-  port = ntohs(a.sin_port);
-  return fd;
+
+/// `who` (rover / base) of nagoya_static as RTCM 3 (`convert rinex-rtcm3`, in dir/WHO_full.rtcm3)
+/// cut and tagged by writeTaggedRtcm3 into `out`; the epochs written.
+inline int nagoyaRtcm3(const std::string& nagoya, const std::string& dir, const std::string& who, const std::string& out,
+                       int epochs, int startDelayMs, int skipEpochs = 0) {
+  const std::string full = dir + "/" + who + "_full.rtcm3";
+  if (!std::filesystem::exists(full) &&
+      runCommand(std::string(SLIPGUARD_BINARY) + " convert rinex-rtcm3 " + nagoya + "/" + who + ".obs " + nagoya +
+                 "/base.nav -o " + full) != 0)
+    return 0;
+  const GpsTime first = gnss::RinexObsReader(nagoya + "/rover.obs").header().firstObservation;
+  return writeTaggedRtcm3(full, out, epochs, startDelayMs, first, skipEpochs);
 }
 
 inline bool haveStr2str() { return runCommand("command -v str2str") == 0; }

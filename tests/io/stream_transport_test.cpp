@@ -7,6 +7,8 @@
 #include "slipguard/io/solution_export.h"
 #include "slipguard/io/stream_uri.h"
 
+#include "loopback_sockets.h"
+
 #include <gtest/gtest.h>
 
 #include <arpa/inet.h>
@@ -25,20 +27,8 @@
 namespace slipguard::io {
 namespace {
 
-int listenLoopback(int& port) {
-  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
-  sockaddr_in a{};
-  a.sin_family = AF_INET;
-  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  ::bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a);
-  ::listen(fd, 4);
-  const timeval bound{10, 0};  // accept() gives up after 10 s: a failed test never hangs on it
-  ::setsockopt(fd, SOL_SOCKET, SO_RCVTIMEO, &bound, sizeof bound);
-  socklen_t len = sizeof a;
-  ::getsockname(fd, reinterpret_cast<sockaddr*>(&a), &len);
-  port = ntohs(a.sin_port);
-  return fd;
-}
+using test::listenLoopback;
+
 
 // Reads from `fd` until `until` is in the text or 5 s pass.
 std::string readUntil(int fd, const std::string& until) {

@@ -27,14 +27,8 @@ int main(int argc, char** argv) {
   const std::string dir = (std::filesystem::temp_directory_path() / "slipguard_bench_stream_latency").string();
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
-  const GpsTime first = gnss::RinexObsReader(nagoya + "/rover.obs").header().firstObservation;
-  for (const std::string who : {"rover", "base"}) {
-    const std::string full = dir + "/" + who + "_full.rtcm3";
-    if (runCommand(std::string(SLIPGUARD_BINARY) + " convert rinex-rtcm3 " + nagoya + "/" + who + ".obs " + nagoya +
-                   "/base.nav -o " + full) != 0)
-      return 2;
-    writeTaggedRtcm3(full, dir + "/" + who + ".rtcm3", epochs, 2500, first);
-  }
+  for (const std::string who : {"rover", "base"})
+    if (nagoyaRtcm3(nagoya, dir, who, dir + "/" + who + ".rtcm3", epochs, 2500) != epochs) return 2;
   const int roverPort = freeLoopbackPort(), basePort = freeLoopbackPort(), outPort = freeLoopbackPort();
   ChildProcess rover("exec str2str -in file://" + dir + "/rover.rtcm3::T -out ntripc://:" + std::to_string(roverPort) +
                      "/ROVER > " + dir + "/rover_caster.log 2>&1");
