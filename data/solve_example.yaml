@@ -11,6 +11,9 @@ base_position: header                    # the base file's APPROX POSITION XYZ (
 # antex: igs14.atx                       # ANTEX 1.4: receiver PCO / PCV per frequency at both ends
 # rover_antenna: "JAVRINGANT_DM   NONE"  # overrides the rover header's ANT # / TYPE (needs antex)
 # base_antenna: "TRM59800.00     SCIS"   # the same for the base
+# rover_antenna_delta_hen: [1.8, 0, 0]   # ARP above the marker [up, east, north] m, replacing the
+                                         #   header's ANTENNA: DELTA H/E/N (solution.pos is the marker)
+# base_antenna_delta_hen: [0.1, 0, 0]    # the same for the base (its ARP = marker + delta)
                                          #   Checked against the base's own single-point solution over
                                          #   its first 10 epochs: more than 30 m apart stops the solve.
 imu: ../demo_out/sim/imu.csv             # IMU cluster log (raw counts); with cluster: the solve

@@ -4,11 +4,19 @@
 
 namespace slipguard::graph {
 
-Eigen::Vector3d antennaReferencePoint(const Eigen::Vector3d& marker, const gnss::ObservationHeader& header) {
-  const Eigen::Vector3d& hen = header.antennaDeltaHen;
-  if (hen.isZero()) return marker;
-  const Geodetic g = ecefToGeodetic(marker);
-  return marker + rotationEcefToEnu(g.lat, g.lon).transpose() * Eigen::Vector3d(hen[1], hen[2], hen[0]);
+namespace {
+Eigen::Vector3d enuToEcefOffset(const Eigen::Vector3d& at, const Eigen::Vector3d& hen) {
+  const Geodetic g = ecefToGeodetic(at);
+  return rotationEcefToEnu(g.lat, g.lon).transpose() * Eigen::Vector3d(hen[1], hen[2], hen[0]);
+}
+}  // namespace
+
+Eigen::Vector3d antennaReferencePoint(const Eigen::Vector3d& marker, const Eigen::Vector3d& deltaHen) {
+  return deltaHen.isZero() ? marker : Eigen::Vector3d(marker + enuToEcefOffset(marker, deltaHen));
+}
+
+Eigen::Vector3d markerOf(const Eigen::Vector3d& arp, const Eigen::Vector3d& deltaHen) {
+  return deltaHen.isZero() ? arp : Eigen::Vector3d(arp - enuToEcefOffset(arp, deltaHen));
 }
 
 SessionAntennas::SessionAntennas(const io::SolveConfig& config, const gnss::ObservationHeader& rover,

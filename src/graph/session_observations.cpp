@@ -309,7 +309,9 @@ SessionReader::SessionReader(const io::SolveConfig& config, WarningLog& warnings
   s.dopplerScreen.emplace(dopplerOptions);
 
   s.baseGeodetic = ecefToGeodetic(session_.basePosition);
-  session_.baseArp = antennaReferencePoint(session_.basePosition, s.base.header());
+  session_.baseDeltaHen = config.baseDeltaHen.value_or(s.base.header().antennaDeltaHen);
+  session_.roverDeltaHen = config.roverDeltaHen.value_or(s.rover.header().antennaDeltaHen);
+  session_.baseArp = antennaReferencePoint(session_.basePosition, session_.baseDeltaHen);
   if (!config.antex.empty()) {
     s.antennas.emplace(config, s.rover.header(), s.base.header(), warnings);
     session_.roverAntenna = s.antennas->rover().name();

@@ -2,6 +2,7 @@
 
 #include "slipguard/core/constants.h"
 #include "slipguard/core/frames.h"
+#include "slipguard/graph/session_antennas.h"
 #include "slipguard/io/atomic_file.h"
 #include "slipguard/io/pos_file.h"
 
@@ -37,10 +38,10 @@ Eigen::Matrix3d enuCovariance(const EpochSolution& e) {
   return R * e.positionCovariance * R.transpose();
 }
 
-io::PosRecord posRecordOf(const EpochSolution& e) {
+io::PosRecord posRecordOf(const EpochSolution& e, const Eigen::Vector3d& roverDeltaHen) {
   io::PosRecord r;
   r.time = e.time;
-  r.ecef = e.position;
+  r.ecef = markerOf(e.position, roverDeltaHen);
   r.quality = e.quality;
   r.satellites = e.satellites;
   io::setPosCovariance(r, enuCovariance(e));
@@ -48,12 +49,35 @@ io::PosRecord posRecordOf(const EpochSolution& e) {
   return r;
 }
 
-void writeSolutionPos(std::ostream& out, const SmootherResult& result, const io::SolveConfig& config) {
+std::string solutionPointLine(const Eigen::Vector3d& roverDeltaHen) {
+  if (roverDeltaHen.isZero()) return "pos point : the rover's antenna reference point (ARP; its DELTA H/E/N is 0)";
+  char buf[128];
+  std::snprintf(buf, sizeof buf, "pos point : the rover's marker = ARP - ANTENNA: DELTA H/E/N %.4f %.4f %.4f m",
+                roverDeltaHen[0], roverDeltaHen[1], roverDeltaHen[2]);
+  return buf;
+}
+
+io::JsonObject solutionPointSummary(const Session& session) {
+  auto hen = [](const Eigen::Vector3d& d) {
+    io::JsonObject j;
+    j.add("h", d[0]).add("e", d[1]).add("n", d[2]);
+    return j;
+  };
+  io::JsonObject j;
+  j.add("point", session.roverDeltaHen.isZero() ? "arp" : "marker")
+      .add("rover_delta_hen_m", hen(session.roverDeltaHen))
+      .add("base_delta_hen_m", hen(session.baseDeltaHen));
+  return j;
+}
+
+void writeSolutionPos(std::ostream& out, const SmootherResult& result, const io::SolveConfig& config,
+                      const Eigen::Vector3d& roverDeltaHen) {
   std::vector<io::PosRecord> records;
   records.reserve(result.epochs.size());
-  for (const auto& e : result.epochs) records.push_back(posRecordOf(e));
+  for (const auto& e : result.epochs) records.push_back(posRecordOf(e, roverDeltaHen));
   std::vector<std::string> header{"program   : slipguard " SLIPGUARD_VERSION " solve (batch factor-graph smoother)"};
   for (const auto& f : inputFilesOf(config)) header.push_back("inp file  : " + f);
+  header.push_back(solutionPointLine(roverDeltaHen));
   header.push_back(result.imu ? "pos mode  : Kinematic (batch smoother, preintegrated IMU factors)"
                               : "pos mode  : Kinematic (batch smoother, white-noise acceleration)");
   header.push_back("freqs     : " + std::to_string(config.frequencies));
@@ -243,6 +267,7 @@ io::JsonObject solveSummary(const Session& session, const SessionProblem& proble
   j.add("mode", config.mode)
       .add("epochs", result.epochs.size())
       .add("base_position", basePositionSummary(session))
+      .add("solution_point", solutionPointSummary(session))
       .add("rover_epochs", session.roverEpochs)
       .add("paired_epochs", session.pairedEpochs)
       .add("epochs_without_dd", session.epochsWithoutDd)
@@ -331,7 +356,7 @@ void writeSolveOutputs(const SessionProblem& problem, const SmootherResult& resu
   io::AtomicFile pos((dir / "solution.pos").string()), states((dir / "states.csv").string()),
       residuals((dir / "residuals.csv").string()), ambiguities((dir / "ambiguities.csv").string()),
       slips((dir / "slips.csv").string()), summary((dir / "summary.json").string());
-  writeSolutionPos(pos.stream(), result, config);
+  writeSolutionPos(pos.stream(), result, config, problem.session().roverDeltaHen);
   writeStatesCsv(states.stream(), result);
   writeResidualsCsv(residuals.stream(), problem);
   writeAmbiguitiesCsv(ambiguities.stream(), problem, result.fixing);

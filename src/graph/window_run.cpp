@@ -45,9 +45,10 @@ io::JsonObject latencyJson(const std::vector<double>& seconds) {
   return j;
 }
 
-std::vector<std::string> posHeader(const io::SolveConfig& config, const std::string& what) {
+std::vector<std::string> posHeader(const io::SolveConfig& config, const Session& session, const std::string& what) {
   std::vector<std::string> h{"program   : slipguard " SLIPGUARD_VERSION " solve (sliding window, " + what + ")"};
   for (const auto& f : inputFilesOf(config)) h.push_back("inp file  : " + f);
+  h.push_back(solutionPointLine(session.roverDeltaHen));
   char buf[96];
   std::snprintf(buf, sizeof buf, "pos mode  : Kinematic (fixed-lag window %.1f s, white-noise acceleration)",
                 config.windowSeconds);
@@ -135,10 +136,10 @@ SolveRunReport runWindowSolve(const io::SolveConfig& config, WarningLog& warning
       if (!keep) std::filesystem::remove(path, ignored);
     }
   } headGuard{dir / "solution.pos"};
-  io::writePosHeader(headFile, io::PosFormat::LatLonHeight, posHeader(config, "head of the window"));
+  io::writePosHeader(headFile, io::PosFormat::LatLonHeight, posHeader(config, reader.session(), "head of the window"));
   io::AtomicFile laggedFile((dir / "solution_lagged.pos").string());
   io::writePosHeader(laggedFile.stream(), io::PosFormat::LatLonHeight,
-                     posHeader(config, "each state as it leaves the window"));
+                     posHeader(config, reader.session(), "each state as it leaves the window"));
 
   std::vector<double> latency, solveLatency, computeTime;
   EpochCounts head, lagged;
@@ -147,14 +148,14 @@ SolveRunReport runWindowSolve(const io::SolveConfig& config, WarningLog& warning
   };
   auto writeLagged = [&](const std::vector<EpochSolution>& states) {
     for (const auto& l : states) {
-      io::writePosRecord(laggedFile.stream(), posRecordOf(l), io::PosFormat::LatLonHeight);
+      io::writePosRecord(laggedFile.stream(), posRecordOf(l, reader.session().roverDeltaHen), io::PosFormat::LatLonHeight);
       count(lagged, l);
     }
   };
   std::optional<GpsTime> lastTime, lastGnss, lastBase;  // of the last state, GNSS epoch, base epoch
   std::size_t single = 0;  // rover epochs after the base ended, beyond the IMU's bridge: SPP (Q 5)
   auto writeHead = [&](const EpochSolution& e, double age, double seconds) {
-    io::PosRecord record = posRecordOf(e);
+    io::PosRecord record = posRecordOf(e, reader.session().roverDeltaHen);
     record.age = age;
     io::writePosRecord(headFile, record, io::PosFormat::LatLonHeight);
     headFile.flush();
@@ -307,6 +308,7 @@ SolveRunReport runWindowSolve(const io::SolveConfig& config, WarningLog& warning
       .add("window_s", config.windowSeconds)
       .add("epochs", epochs)
       .add("base_position", basePositionSummary(session))
+      .add("solution_point", solutionPointSummary(session))
       .add("rover_epochs", session.roverEpochs)
       .add("paired_epochs", session.pairedEpochs)
       .add("epochs_without_dd", session.epochsWithoutDd)

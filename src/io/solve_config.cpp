@@ -67,7 +67,8 @@ SolveConfig readSolveConfig(const std::string& path) {
   const YAML::Node root = loadYamlFile(path);
   if (!root.IsMap()) throw Error("expected a YAML map of keys (rover, base, nav, ...)", path);
   static const std::set<std::string> known{
-      "rover", "base", "nav", "base_position", "base_position_ecef", "base_position_llh", "antex", "rover_antenna", "base_antenna", "imu", "cluster", "imu_select", "imu_noise", "mode",
+      "rover", "base", "nav", "base_position", "base_position_ecef", "base_position_llh", "antex", "rover_antenna", "base_antenna", "rover_antenna_delta_hen",
+      "base_antenna_delta_hen", "imu", "cluster", "imu_select", "imu_noise", "mode",
       "window_s", "systems", "frequencies", "elevation_mask_deg", "output_dir", "code_sigma_m", "carrier_sigma_m",
       "doppler_sigma_mps", "motion_q_horizontal", "motion_q_vertical", "max_gap_s", "ratio_threshold",
       "min_success_rate", "min_fixed_ambiguities", "min_fixed_per_epoch", "max_fixed_sigma_m", "max_iterations",
@@ -95,6 +96,14 @@ SolveConfig readSolveConfig(const std::string& path) {
   }
   if ((!c.roverAntenna.empty() || !c.baseAntenna.empty()) && c.antex.empty())
     throw Error("rover_antenna / base_antenna need an antex: file to look the antenna up in", path);
+  for (const auto& [key, field] : {std::pair{"rover_antenna_delta_hen", &c.roverDeltaHen},
+                                   std::pair{"base_antenna_delta_hen", &c.baseDeltaHen}}) {
+    if (!root[key]) continue;
+    *field = yamlVector3(root, key, path);
+    if (!(field->value().cwiseAbs().maxCoeff() < 100.0))
+      throw Error(std::string("'") + key + "': the antenna offset [up, east, north] must be under 100 m", path,
+                  lineOf(root[key]));
+  }
 
   const int basePositionKeys = (root["base_position"] ? 1 : 0) + (root["base_position_ecef"] ? 1 : 0) + (root["base_position_llh"] ? 1 : 0);
   if (basePositionKeys > 1)

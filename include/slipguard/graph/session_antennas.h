@@ -17,8 +17,13 @@
 
 namespace slipguard::graph {
 
-/// `marker` (ECEF) + the header's ANTENNA: DELTA H/E/N (up, east, north at the marker), in ECEF.
-Eigen::Vector3d antennaReferencePoint(const Eigen::Vector3d& marker, const gnss::ObservationHeader& header);
+/// `marker` (ECEF) + an ANTENNA: DELTA H/E/N `deltaHen` (up, east, north at the marker), in ECEF.
+Eigen::Vector3d antennaReferencePoint(const Eigen::Vector3d& marker, const Eigen::Vector3d& deltaHen);
+
+/// The inverse: the marker under an ARP `arp` (ECEF) with the offset `deltaHen` (up, east, north
+/// in the local level at the ARP; the level frames of marker and ARP differ by < 1e-6 rad per
+/// 10 m, 1e-5 mm over a 2 m pole).
+Eigen::Vector3d markerOf(const Eigen::Vector3d& arp, const Eigen::Vector3d& deltaHen);
 
 class SessionAntennas {
  public:

@@ -95,9 +95,12 @@ struct SessionEpoch {
 struct Session {
   Eigen::Vector3d basePosition = Eigen::Vector3d::Zero();
   std::string basePositionSource;  // "config" or "header" (base_position: header)
-  // The base's ARP: basePosition (the marker) + the base header's ANTENNA: DELTA H/E/N, rotated
-  // to ECEF there; the base's modelled ranges start from it. The rover's states are its ARP (its
-  // DELTA H/E/N is not applied: the .pos is the ARP, as RTKLIB's with antenna corrections).
+  // Each end's ANTENNA: DELTA H/E/N (m: up, east, north; the header's unless the config gives
+  // one). The base's ARP is basePosition (the marker) + its delta, rotated to ECEF there; the
+  // base's modelled ranges start from it. The rover's states are its ARP; solution.pos is its
+  // marker, the ARP - its delta at every epoch (as RTKLIB's with the header's delta applied);
+  // states.csv stays the estimated ARP.
+  Eigen::Vector3d baseDeltaHen = Eigen::Vector3d::Zero(), roverDeltaHen = Eigen::Vector3d::Zero();
   Eigen::Vector3d baseArp = Eigen::Vector3d::Zero();
   // Antennas (config antex:; empty without): "TYPE RADOME" of each end as asked for (the header's
   // or the config's) and the ANTEX entry used.

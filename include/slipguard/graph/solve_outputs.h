@@ -26,10 +26,16 @@ struct SolveTimings {
 
 /// The ENU (rows e, n, u) covariance of an epoch's position.
 Eigen::Matrix3d enuCovariance(const EpochSolution& e);
-/// The solution.pos row of an epoch (the ratio only where fixed).
-io::PosRecord posRecordOf(const EpochSolution& e);
+/// The solution.pos row of an epoch (the ratio only where fixed), at the rover's marker: the
+/// epoch's ARP less the antenna offset `roverDeltaHen` (up, east, north; Session::roverDeltaHen).
+io::PosRecord posRecordOf(const EpochSolution& e, const Eigen::Vector3d& roverDeltaHen);
+/// The .pos header line that says which point the rows are.
+std::string solutionPointLine(const Eigen::Vector3d& roverDeltaHen);
+/// summary.json's `solution_point`: marker or ARP, and both ends' antenna offsets.
+io::JsonObject solutionPointSummary(const Session& session);
 
-void writeSolutionPos(std::ostream& out, const SmootherResult& result, const io::SolveConfig& config);
+void writeSolutionPos(std::ostream& out, const SmootherResult& result, const io::SolveConfig& config,
+                      const Eigen::Vector3d& roverDeltaHen);
 void writeStatesCsv(std::ostream& out, const SmootherResult& result);
 void writeResidualsCsv(std::ostream& out, const SessionProblem& problem);
 void writeSlipsCsv(std::ostream& out, const SlipStageResult& slips);

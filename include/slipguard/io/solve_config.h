@@ -33,6 +33,9 @@ struct SolveConfig {
   // give one.
   std::string antex;
   std::string roverAntenna, baseAntenna;  // empty: the header's
+  // ANTENNA: DELTA H/E/N (m: up, east, north of the ARP from the marker) of each end, replacing
+  // its header's (a pole height the header does not carry; [0, 0, 0] writes the rover's ARP).
+  std::optional<Eigen::Vector3d> roverDeltaHen, baseDeltaHen;
   std::string imu, cluster;                         // empty: GNSS-only
   std::vector<int> imuSelect;                       // empty: every IMU of the cluster
   std::string imuNoise;  // noise model YAML (`fuse --noise`); empty: from the log's static stretches
