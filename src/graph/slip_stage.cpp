@@ -1,12 +1,14 @@
 #include "slipguard/graph/slip_stage.h"
 
 #include "slipguard/core/statistics.h"
+#include "slipguard/graph/burst_stretches.h"
 #include "slipguard/graph/carrier_edits.h"
 #include "slipguard/graph/cost_attribution.h"
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <set>
 #include <tuple>
@@ -135,6 +137,107 @@ int applyMerges(Session& session, const std::vector<ArcBreak>& breaks, const std
   return merges;
 }
 
+// A break as the first decision round saw it, before a burst stretch replaced it.
+struct FirstLook {
+  CandidateInfo why;
+  double floatJump = std::numeric_limits<double>::quiet_NaN();  // cycles, where it was tried
+};
+
+// slips.csv for the burst stretches (burst_stretches.h): the jump across a stretch is the
+// decision of the break into the arc after it. It is written at the break that took it: where
+// it is a repair by k, the break whose own float jump (first round) was nearest k; a new arc,
+// the one whose own jump was largest (a slip's, where one is inside); rejected (nothing jumped),
+// the stretch's loss of lock if it has one, else its first break (a burst's onset). The other
+// breaks are written as rejected (no jump taken there: the carriers between were dropped), all
+// with note `burst`.
+void recordBurstStretches(const std::vector<BurstStretch>& stretches, const std::map<CarrierKey, FirstLook>& firstLook,
+                          const SessionProblem& problem, SlipStageResult& result) {
+  if (stretches.empty()) return;
+  const auto& states = problem.states();
+  auto time = [&](int epoch) { return states[static_cast<std::size_t>(epoch)].time; };
+  for (const auto& s : stretches) {
+    ++result.burstStretches;
+    result.burstCarriersDropped += static_cast<std::size_t>(s.lastEpoch - s.firstEpoch + 1);
+    auto look = [&](int epoch) {
+      const auto it = firstLook.find({s.sat, s.code, epoch});
+      return it == firstLook.end() ? FirstLook{} : it->second;
+    };
+    const GpsTime after = time(s.afterEpoch);
+    const auto d = std::find_if(result.decisions.begin(), result.decisions.end(), [&](const SlipDecisionRecord& r) {
+      return r.sat == s.sat && r.signal == s.code && std::abs(r.time - after) < 1e-6;
+    });
+    int at = s.breakEpochs.front();
+    if (d != result.decisions.end() && (d->repairedCycles || d->status == "new_arc")) {
+      // A repair by k: the break whose own jump was nearest k; a new arc: the largest own jump.
+      double best = std::numeric_limits<double>::infinity();
+      for (const int e : s.breakEpochs) {
+        const double j = look(e).floatJump;
+        const double score = d->repairedCycles ? std::abs(j - static_cast<double>(*d->repairedCycles)) : -std::abs(j);
+        if (score < best) best = score, at = e;
+      }
+    } else {
+      for (const int e : s.breakEpochs)
+        if (look(e).why.detector == "lli") {
+          at = e;
+          break;
+        }
+    }
+    auto describe = [&](SlipDecisionRecord& r, int epoch) {
+      const FirstLook l = look(epoch);
+      r.time = time(epoch);
+      if (!l.why.detector.empty()) r.detector = l.why.detector, r.statistic = l.why.statistic, r.threshold = l.why.threshold;
+    };
+    if (d != result.decisions.end()) {
+      describe(*d, at);
+      if (d->note.empty()) d->note = "burst";
+    }
+    for (const int e : s.breakEpochs) {
+      if (e == at) continue;
+      SlipDecisionRecord r;
+      r.sat = s.sat;
+      r.signal = s.code;
+      describe(r, e);
+      r.status = "rejected";
+      r.note = "burst";
+      result.decisions.push_back(r);
+    }
+  }
+  std::stable_sort(result.decisions.begin(), result.decisions.end(),
+                   [](const SlipDecisionRecord& a, const SlipDecisionRecord& b) { return a.time - b.time < 0; });
+}
+
+struct EstimatedBreaks {
+  std::vector<ArcBreak> breaks;
+  std::vector<ArcJump> jumps;      // of the breaks tried
+  std::vector<std::size_t> jumpOf;  // per break: its jump, SIZE_MAX where not tried
+  std::vector<std::vector<std::size_t>> blocks;  // jumps decided jointly
+  ArcJumpValidation validation;
+};
+
+// Steps 2 and 3 up to the decisions: every break's float jump and the joint validation, per
+// block of jumps near in time.
+EstimatedBreaks estimateBreaks(SessionProblem& problem, const std::map<CarrierKey, CandidateInfo>& candidates,
+                               const Session& session, const SessionProblemOptions& problemOptions,
+                               const SlipStageOptions& options) {
+  EstimatedBreaks e;
+  e.breaks = arcBreaks(problem, candidates, problemOptions.maxGapSeconds, options.maxRepairGapS);
+  e.jumpOf.assign(e.breaks.size(), SIZE_MAX);
+  for (std::size_t i = 0; i < e.breaks.size(); ++i)
+    if (e.breaks[i].tried) {
+      e.jumpOf[i] = e.jumps.size();
+      e.jumps.push_back(ArcJump{e.breaks[i].before, e.breaks[i].after, 0, 0, std::nullopt});
+    }
+  // Jumps further apart than a repairable outage are decided apart.
+  const int repairEpochs = static_cast<int>(std::ceil(options.maxRepairGapS / std::max(session.interval, 1e-3))) + 1;
+  e.blocks = jumpBlocks(e.jumps, problem.arcs(), repairEpochs, options.maxJumpsPerDecision);
+  if (const auto covariances = estimateArcJumps(problem, e.jumps, e.blocks))
+    e.validation = resolveArcJumpBlocks(e.jumps, e.blocks, *covariances, problem.arcs(), session.bands, options.validation,
+                                        options.maxJumpSigma, options.costFalseAlarm, options.jumpSigmaFloor);
+  else
+    e.validation.reason = "the arcs' covariance could not be computed";
+  return e;
+}
+
 }  // namespace
 
 SlipStageResult runSlipStage(Session& session, std::unique_ptr<SessionProblem>& problem,
@@ -179,23 +282,40 @@ SlipStageResult runSlipStage(Session& session, std::unique_ptr<SessionProblem>& 
 
   if (breakReceiverWide(session, *problem, candidates) > 0) rebuild("slip_split_receiver_wide");
 
-  // 2. Estimate every break's jump; 3. decide jointly.
-  std::vector<ArcBreak> breaks = arcBreaks(*problem, candidates, problemOptions.maxGapSeconds, options.maxRepairGapS);
-  std::vector<ArcJump> jumps;
-  std::vector<std::size_t> jumpOf(breaks.size(), SIZE_MAX);
-  for (std::size_t i = 0; i < breaks.size(); ++i)
-    if (breaks[i].tried) {
-      jumpOf[i] = jumps.size();
-      jumps.push_back(ArcJump{breaks[i].before, breaks[i].after, 0, 0, std::nullopt});
+  // 2. Estimate every break's jump; 3. decide jointly. Where a run of short pieces of one
+  // carrier did not validate (a multipath burst, burst_stretches.h), its carriers are dropped
+  // and every break decided again, the run's as one jump across it.
+  EstimatedBreaks estimated = estimateBreaks(*problem, candidates, session, problemOptions, options);
+  std::vector<BurstStretch> stretches;
+  std::map<CarrierKey, FirstLook> firstLook;  // each break before the drop, by the arc it starts
+  if (options.burstStretches) {
+    std::set<int> undecidedAfter;  // arcs after a break whose jump was tried and did not validate
+    const double z = twoSidedNormalQuantile(options.halfCycleFalseAlarm);
+    for (std::size_t i = 0; i < estimated.breaks.size(); ++i) {
+      const std::size_t j = estimated.jumpOf[i];
+      if (j != SIZE_MAX && !estimated.jumps[j].integer && !isHalfCycle(estimated.jumps[j], z))
+        undecidedAfter.insert(estimated.breaks[i].after);
     }
-  // Jumps further apart than a repairable outage are decided apart.
-  const int repairEpochs = static_cast<int>(std::ceil(options.maxRepairGapS / std::max(session.interval, 1e-3))) + 1;
-  const auto blocks = jumpBlocks(jumps, problem->arcs(), repairEpochs, options.maxJumpsPerDecision);
-  if (const auto covariances = estimateArcJumps(*problem, jumps, blocks))
-    result.validation = resolveArcJumpBlocks(jumps, blocks, *covariances, problem->arcs(), session.bands, options.validation,
-                                             options.maxJumpSigma, options.costFalseAlarm, options.jumpSigmaFloor);
-  else
-    result.validation.reason = "the arcs' covariance could not be computed";
+    const auto undecided = [&](int arc) { return undecidedAfter.count(arc) > 0; };
+    for (const auto& stretch : findBurstStretches(*problem, options.bursts, problemOptions.maxGapSeconds, undecided))
+      if (dropCarrier(session, stretch.sat, stretch.code, stretch.firstEpoch, stretch.lastEpoch)) stretches.push_back(stretch);
+    if (!stretches.empty()) {
+      for (std::size_t i = 0; i < estimated.breaks.size(); ++i) {
+        const ArcBreak& b = estimated.breaks[i];
+        const AmbiguityArc& after = problem->arcs()[b.after];
+        FirstLook& l = firstLook[{after.sat, after.code, after.firstEpoch}];
+        l.why = b.why;
+        if (estimated.jumpOf[i] != SIZE_MAX) l.floatJump = estimated.jumps[estimated.jumpOf[i]].floatCycles;
+      }
+      rebuild("slip_burst_dropped");
+      estimated = estimateBreaks(*problem, candidates, session, problemOptions, options);
+    }
+  }
+  const std::vector<ArcBreak>& breaks = estimated.breaks;
+  std::vector<ArcJump>& jumps = estimated.jumps;
+  const std::vector<std::size_t>& jumpOf = estimated.jumpOf;
+  const auto& blocks = estimated.blocks;
+  result.validation = estimated.validation;
 
   // 3. Record each break's decision; a validated jump merges its two arcs at its integer.
   if (options.afterValidation) options.afterValidation(jumps);
@@ -285,6 +405,7 @@ SlipStageResult runSlipStage(Session& session, std::unique_ptr<SessionProblem>& 
       break;
     }
   }
+  recordBurstStretches(stretches, firstLook, *problem, result);
   for (const auto& d : result.decisions)
     (d.status == "repaired" ? result.repaired : d.status == "rejected" ? result.rejected : result.newArcs)++;
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

@@ -306,6 +306,8 @@ io::JsonObject solveSummary(const Session& session, const SessionProblem& proble
                         .add("cost_check_passed", result.slips.costCheckPassed)
                         .add("cost_check_blocks_failed", result.slips.blocksFailingCostCheck)
                         .add("merges_undone", result.slips.mergesUndone)
+                        .add("burst_stretches", result.slips.burstStretches)
+                        .add("burst_carrier_epochs_dropped", result.slips.burstCarriersDropped)
                         .add("cost_rise", result.slips.costRise)
                         .add("allowed_cost_rise", result.slips.allowedCostRise)
                         .add("seconds", result.slips.seconds))

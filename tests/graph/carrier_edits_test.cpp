@@ -25,8 +25,12 @@ Session twoEpochs() {
     set.wavelength = 0.2;
     set.reference = gnss::SatId::parse("G01");
     set.sats = {gnss::SatId::parse("G02"), gnss::SatId::parse("G03")};
+    set.wavelengths = {0.2, 0.2};
     set.values = Eigen::Vector2d(10.0, 20.0);
     set.metres = set.values * set.wavelength;
+    set.covariance = (Eigen::Matrix2d() << 2.0, 1.0, 1.0, 3.0).finished();
+    set.covarianceMetres = set.covariance * 0.04;
+    set.slipFlag = {false, true};
     e.sets.push_back(set);
     s.epochs.push_back(e);
   }
@@ -58,6 +62,34 @@ TEST(CarrierEdits, LinksTheNamedCarrierOnly) {
   EXPECT_EQ(s.epochs[0].carriers[2].link, ArcLink::Auto);
   EXPECT_FALSE(setArcLink(s, gnss::SatId::parse("G03"), "L1C", 5, ArcLink::Break));
   EXPECT_FALSE(setArcLink(s, gnss::SatId::parse("G09"), "L1C", 0, ArcLink::Break));
+}
+
+// Dropping a carrier takes its SD and its DD (value, covariance row and column) over the span;
+// the other DD keeps its own numbers; a set left empty goes; a reference is never dropped.
+TEST(CarrierEdits, DropRemovesTheSatellitesCarrierButNeverAReference) {
+  Session s = twoEpochs();
+  EXPECT_TRUE(dropCarrier(s, gnss::SatId::parse("G02"), "L1C", 1, 1));
+  ASSERT_EQ(s.epochs[0].sets[0].size(), 2u);  // epoch 0 untouched
+  const auto& set = s.epochs[1].sets[0];
+  ASSERT_EQ(set.size(), 1u);
+  EXPECT_EQ(set.sats[0], gnss::SatId::parse("G03"));
+  EXPECT_DOUBLE_EQ(set.values(0), 20.0);
+  EXPECT_DOUBLE_EQ(set.metres(0), 4.0);
+  EXPECT_DOUBLE_EQ(set.covariance(0, 0), 3.0);
+  EXPECT_DOUBLE_EQ(set.covarianceMetres(0, 0), 0.12);
+  EXPECT_EQ(set.wavelengths.size(), 1u);
+  EXPECT_EQ(set.slipFlag, std::vector<bool>{true});
+  ASSERT_EQ(s.epochs[1].carriers.size(), 2u);
+  EXPECT_EQ(s.epochs[1].carriers[1].sat, gnss::SatId::parse("G03"));
+
+  EXPECT_TRUE(dropCarrier(s, gnss::SatId::parse("G03"), "L1C", 1, 1));
+  EXPECT_TRUE(s.epochs[1].sets.empty());  // nothing left to difference
+  const Session before = s;
+  EXPECT_FALSE(dropCarrier(s, gnss::SatId::parse("G01"), "L1C", 0, 1));  // the reference at epoch 0
+  EXPECT_EQ(s.epochs[0].carriers.size(), before.epochs[0].carriers.size());
+  EXPECT_EQ(s.epochs[0].sets[0].size(), 2u);
+  EXPECT_TRUE(dropCarrier(s, gnss::SatId::parse("G02"), "L2W", 0, 1));  // another signal: nothing to drop
+  EXPECT_EQ(s.epochs[0].sets[0].size(), 2u);
 }
 
 }  // namespace

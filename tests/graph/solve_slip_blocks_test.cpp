@@ -63,13 +63,14 @@ TEST(SolveSlipBlocks, TwoHertzTunnelDriveBatchRepairsAtLeastAsManyAsTheWindow) {
 }
 
 // The same drive with urban multipath bursts (data/sim_drive_2hz_bursts.yaml: one per satellite
-// and minute, 3 s, 3 cm carrier, 1.5 m code). The bursts break many arcs (the residual steps and
-// pre-screens take them for slips) and bias the jumps, so fewer validate; the batch falls behind
-// the window here, which the integrity issue asks to close. What must hold already: no wrong
-// integer and no wrong fix. Measured (36 injected slips on observed carriers, all detected):
-// batch with the cluster 20 repaired exactly, 280 arcs broken where nothing slipped, 93.0 %
-// fixed; GNSS-only 26, 210, 74.8 %; window 35, 35 (and one repair where nothing slipped, on an
-// arc never held), 90.5 %; every fixed DD right (235 / 130 / 403).
+// and minute, 3 s, 3 cm carrier, 1.5 m code). The bursts set the residual steps and pre-screens
+// off at their onset, inside and at their end; the batch takes such a run of short pieces as one
+// event (burst_stretches.h: their carriers dropped, one jump across). No wrong integer and no
+// wrong fix. Measured (36 injected slips on observed carriers, all detected): batch with the
+// cluster 26 repaired exactly, 117 arcs broken where nothing slipped, 99.8 % fixed (without the
+// stretches: 20, 280, 93.0 %); GNSS-only 30, 94, 74.4 % (26, 210, 74.8 %); window 35, 35 (and
+// one repair where nothing slipped, on an arc never held), 90.5 %; every fixed DD right
+// (188 / 86 / 403).
 TEST(SolveSlipBlocks, MultipathBurstsLeaveNoWrongIntegerAndAreMeasured) {
   const std::string sim = testSubfolder("sim");
   sim::runSimulation(sim::loadScenario(std::string(SLIPGUARD_SOURCE_DIR) + "/data/sim_drive_2hz_bursts.yaml"), sim);
@@ -80,11 +81,11 @@ TEST(SolveSlipBlocks, MultipathBurstsLeaveNoWrongIntegerAndAreMeasured) {
   const io::AmbiguityTruthTable integers(io::readAmbiguitiesTruthCsv(sim + "/ambiguities_truth.csv"));
   struct Run {
     std::string name, yaml;
-    std::size_t minRepaired;
+    std::size_t minRepaired, maxFalseNewArcs;
     double minFix;
   };
-  for (const Run& r : {Run{"batch_cluster", inputs + imu, 18, 0.91}, Run{"batch_gnss", inputs, 24, 0.73},
-                       Run{"window_cluster", inputs + imu + "mode: window\n", 33, 0.87}}) {
+  for (const Run& r : {Run{"batch_cluster", inputs + imu, 25, 125, 0.99}, Run{"batch_gnss", inputs, 29, 100, 0.73},
+                       Run{"window_cluster", inputs + imu + "mode: window\n", 33, 40, 0.87}}) {
     const auto config = solveYaml(r.yaml, r.name);
     const io::SlipScore s = slipScoreOf(config, sim + "/slips_truth.csv");
     const io::AccuracyScore a = scoreAgainstTruth(solutionOf(config), truth);
@@ -96,7 +97,14 @@ TEST(SolveSlipBlocks, MultipathBurstsLeaveNoWrongIntegerAndAreMeasured) {
     EXPECT_EQ(dd.wrong, 0u) << r.name;
     EXPECT_EQ(a.wrongFixRate, 0.0) << r.name;
     EXPECT_GE(s.repairedExact, r.minRepaired) << r.name;
+    EXPECT_LE(s.falseNewArcs, r.maxFalseNewArcs) << r.name;
     EXPECT_GE(a.fixRate, r.minFix) << r.name;
+    if (r.name.rfind("batch", 0) == 0) {
+      const std::string summary = summaryOf(config);
+      std::cout << r.name << ": burst stretches " << summaryNumber(summary, "burst_stretches") << ", carrier epochs dropped "
+                << summaryNumber(summary, "burst_carrier_epochs_dropped") << "\n";
+      EXPECT_GT(summaryNumber(summary, "burst_stretches"), 20.0) << r.name;
+    }
   }
 }
 

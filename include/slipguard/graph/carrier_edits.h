@@ -12,6 +12,12 @@ namespace slipguard::graph {
 /// Adds `cycles` to the SD carrier of `sat` on rover signal `code` at epochs [first, last].
 void shiftCarrier(Session& session, const gnss::SatId& sat, const std::string& code, int first, int last, double cycles);
 
+/// Removes the carrier `code` of `sat` at epochs [first, last]: its single differences and its
+/// carrier DDs (value and covariance row and column). Only where `sat` is nowhere the set's
+/// reference in that span (removing a reference would mean differencing the set again): false,
+/// and nothing changed, if it is.
+bool dropCarrier(Session& session, const gnss::SatId& sat, const std::string& code, int first, int last);
+
 /// Sets the ArcLink of `sat`'s carrier `code` at `epoch`; false if the epoch does not observe it.
 bool setArcLink(Session& session, const gnss::SatId& sat, const std::string& code, int epoch, ArcLink link);
 

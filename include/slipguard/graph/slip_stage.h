@@ -17,6 +17,9 @@
 //      a `new_arc`, float, and is fixed on its own later -- unless its float jump is a half cycle
 //      (k + 1/2 within z sigma and not an integer, z of halfCycleFalseAlarm): a receiver's
 //      half-cycle slip leaves the new arc's ambiguity off the integers, so it stays float.
+//      A run of arcs of one carrier shorter than a few seconds each, between two longer ones
+//      (a multipath burst's flags: burst_stretches.h), whose jumps did not all validate: the
+//      run's carriers are dropped and every break decided again, the run's as one jump across.
 //   4. Check, per decision block (the jumps decided jointly): the merged problem is solved
 //      again and the rise of the robust cost on the carrier factors of each block's merged arcs
 //      is compared with the linear prediction (half the jumps' fit to their integers, arc_jumps.h)
@@ -29,6 +32,7 @@
 // Each decision is one row of slips.csv (DESIGN.md).
 #include "slipguard/core/warnings.h"
 #include "slipguard/graph/arc_jumps.h"
+#include "slipguard/graph/burst_stretches.h"
 #include "slipguard/graph/imu_innovation_screen.h"
 #include "slipguard/graph/residual_step_screen.h"
 #include "slipguard/graph/session_problem.h"
@@ -51,7 +55,8 @@ struct SlipDecisionRecord {
   std::optional<long long> repairedCycles;
   std::string note;          // common_shift: its integer set a tunnel cluster's common shift
                              // (arc_jumps.h); half_cycle: a float jump k + 1/2 (the new arc stays float);
-                             // cost_check: validated, but its merge failed the cost check and was undone
+                             // cost_check: validated, but its merge failed the cost check and was undone;
+                             // burst: one of a burst stretch's breaks (burst_stretches.h)
   std::string status;       // repaired | new_arc | rejected
 };
 
@@ -69,6 +74,8 @@ struct SlipStageOptions {
   bool imuInnovation = true;  // IMU sessions: the innovation test's candidates join round 1
   ImuInnovationOptions innovation;
   int maxCostCheckRounds = 4;   // merged solves in step 4, at most
+  bool burstStretches = true;   // a run of short pieces that did not validate: decided once across (burst_stretches.h)
+  BurstStretchOptions bursts;
   // Test hook: sees (and may change) the validated jumps before they are merged (a test forces
   // a wrong integer to show that the cost check finds it).
   std::function<void(std::vector<ArcJump>&)> afterValidation;
@@ -84,6 +91,7 @@ struct SlipStageResult {
   ArcJumpValidation validation;
   double seconds = 0;
   std::size_t repaired = 0, newArcs = 0, rejected = 0;
+  std::size_t burstStretches = 0, burstCarriersDropped = 0;  // stretches decided across; epochs of carrier dropped
 };
 
 /// Runs a solve of the (rebuilt) problem; the batch smoother records it as a stage.
