@@ -2,7 +2,6 @@
 
 #include "rtcm3_bits.h"
 #include "slipguard/core/constants.h"
-#include "slipguard/gnss/gps_lnav.h"
 #include "slipguard/gnss/rtcm3_msm.h"
 
 #include <algorithm>
@@ -12,7 +11,6 @@ namespace slipguard::gnss {
 namespace {
 
 constexpr double kRangeMs = constants::kSpeedOfLight * 1e-3;
-constexpr double kSemicircle = 3.1415926535898;
 
 int msmBase(GnssSystem s) {
   switch (s) {
@@ -231,51 +229,6 @@ std::vector<std::uint8_t> encodeRtcm3BasePosition(const Rtcm3BasePosition& base,
   w.u(0, 2);                                               // DF364
   w.s(roundTo(base.ecef.z(), 1e-4), 38);                   // DF027
   if (withHeight) w.u(static_cast<std::uint64_t>(std::max<std::int64_t>(0, roundTo(base.antennaHeight, 1e-4))), 16);  // DF028
-  return w.bytes();
-}
-
-std::vector<std::uint8_t> encodeRtcm3GpsEphemeris(const KeplerEphemeris& e) {
-  // URA metres -> index: the smallest index whose nominal URA is at least the value.
-  int ura = 15;
-  for (int i = 0; i < 15; ++i)
-    if (gpsUraMetres(i) >= e.accuracy - 1e-9) {
-      ura = i;
-      break;
-    }
-  const double sc = 1.0 / kSemicircle;
-  detail::BitWriter w;
-  w.u(1019, 12);                                                        // DF002
-  w.u(static_cast<std::uint64_t>(e.sat.prn), 6);                        // DF009
-  w.u(static_cast<std::uint64_t>(static_cast<int>(e.week) % 1024), 10);  // DF076
-  w.u(static_cast<std::uint64_t>(ura), 4);                              // DF077
-  w.u(static_cast<std::uint64_t>(e.codesOnL2) & 3u, 2);                  // DF078
-  w.s(roundTo(e.idot * sc, std::ldexp(1.0, -43)), 14);                  // DF079
-  w.u(static_cast<std::uint64_t>(e.iode) & 0xFFu, 8);                    // DF071
-  const double tocSeconds = e.toc - GpsTime::fromWeekSow(static_cast<int>(e.week), 0.0);
-  w.u(static_cast<std::uint64_t>(roundTo(std::fmod(tocSeconds + 604800.0, 604800.0), 16.0)), 16);  // DF081
-  w.s(roundTo(e.af2, std::ldexp(1.0, -55)), 8);                          // DF082
-  w.s(roundTo(e.af1, std::ldexp(1.0, -43)), 16);                         // DF083
-  w.s(roundTo(e.af0, std::ldexp(1.0, -31)), 22);                         // DF084
-  w.u(static_cast<std::uint64_t>(e.iodc) & 0x3FFu, 10);                  // DF085
-  w.s(roundTo(e.crs, std::ldexp(1.0, -5)), 16);                          // DF086
-  w.s(roundTo(e.deltaN * sc, std::ldexp(1.0, -43)), 16);                 // DF087
-  w.s(roundTo(e.m0 * sc, std::ldexp(1.0, -31)), 32);                     // DF088
-  w.s(roundTo(e.cuc, std::ldexp(1.0, -29)), 16);                         // DF089
-  w.u(static_cast<std::uint64_t>(roundTo(e.e, std::ldexp(1.0, -33))), 32);     // DF090
-  w.s(roundTo(e.cus, std::ldexp(1.0, -29)), 16);                         // DF091
-  w.u(static_cast<std::uint64_t>(roundTo(e.sqrtA, std::ldexp(1.0, -19))), 32);  // DF092
-  w.u(static_cast<std::uint64_t>(roundTo(e.toeSeconds, 16.0)), 16);      // DF093
-  w.s(roundTo(e.cic, std::ldexp(1.0, -29)), 16);                         // DF094
-  w.s(roundTo(e.omega0 * sc, std::ldexp(1.0, -31)), 32);                 // DF095
-  w.s(roundTo(e.cis, std::ldexp(1.0, -29)), 16);                         // DF096
-  w.s(roundTo(e.i0 * sc, std::ldexp(1.0, -31)), 32);                     // DF097
-  w.s(roundTo(e.crc, std::ldexp(1.0, -5)), 16);                          // DF098
-  w.s(roundTo(e.omega * sc, std::ldexp(1.0, -31)), 32);                  // DF099
-  w.s(roundTo(e.omegaDot * sc, std::ldexp(1.0, -43)), 24);               // DF100
-  w.s(roundTo(e.tgd1, std::ldexp(1.0, -31)), 8);                         // DF101
-  w.u(static_cast<std::uint64_t>(e.health) & 0x3Fu, 6);                  // DF102
-  w.u(e.l2pFlag != 0.0 ? 1 : 0, 1);                                      // DF103
-  w.u(e.fitInterval > 4.0 ? 1 : 0, 1);                                   // DF137
   return w.bytes();
 }
 

@@ -1,120 +1,267 @@
 #include "slipguard/gnss/rtcm3_ephemeris.h"
 
 #include "rtcm3_bits.h"
+#include "slipguard/gnss/galileo_inav.h"
 #include "slipguard/gnss/gps_lnav.h"
 
 #include <cmath>
 
 namespace slipguard::gnss {
 namespace {
+
 constexpr double kSemicircle = 3.1415926535898;  // IS-GPS-200's value of pi for semicircles
-double sc(std::int64_t v, int exponent) { return static_cast<double>(v) * std::ldexp(1.0, exponent); }
-double sc(std::uint64_t v, int exponent) { return static_cast<double>(v) * std::ldexp(1.0, exponent); }
+
+// One data field of a Kepler ephemeris message, in transmission order. `Value` fields map
+// linearly to a member (member = raw * lsb * unit); the others need the message's context.
+enum class Slot { Value, Prn, Week, Toc, Ura, Sisa, FitFlag, HealthBits, Spare };
+struct Field {
+  Slot slot;
+  int bits;
+  bool isSigned = false;
+  double lsb = 1.0;
+  double KeplerEphemeris::*member = nullptr;
+  double unit = 1.0;  // kSemicircle for angles broadcast in semicircles
+  int shift = 0;      // HealthBits: position in RINEX's health word
+};
+
+Field u(double KeplerEphemeris::*m, int bits, double lsb = 1.0) { return {Slot::Value, bits, false, lsb, m}; }
+Field s(double KeplerEphemeris::*m, int bits, int exponent) { return {Slot::Value, bits, true, std::ldexp(1.0, exponent), m}; }
+Field angle(double KeplerEphemeris::*m, int bits, int exponent) {
+  return {Slot::Value, bits, true, std::ldexp(1.0, exponent), m, kSemicircle};
+}
+Field special(Slot slot, int bits, double lsb = 1.0) { return {slot, bits, false, lsb}; }
+Field health(int bits, int shift) { return {Slot::HealthBits, bits, false, 1.0, nullptr, 1.0, shift}; }
+
+using E = KeplerEphemeris;
+
+// The orbit fields from Crs to OMEGADOT, common to every message but for the widths of the
+// harmonic terms (16 bits at 2^-5 / 2^-29, BeiDou 18 bits at 2^-6 / 2^-31) and toe's unit.
+std::vector<Field> orbit(int harmonicBits, int radialExp, int angularExp, int toeBits, double toeLsb) {
+  return {s(&E::crs, harmonicBits, radialExp), angle(&E::deltaN, 16, -43), angle(&E::m0, 32, -31),
+          s(&E::cuc, harmonicBits, angularExp), u(&E::e, 32, std::ldexp(1.0, -33)), s(&E::cus, harmonicBits, angularExp),
+          u(&E::sqrtA, 32, std::ldexp(1.0, -19)), u(&E::toeSeconds, toeBits, toeLsb), s(&E::cic, harmonicBits, angularExp),
+          angle(&E::omega0, 32, -31), s(&E::cis, harmonicBits, angularExp), angle(&E::i0, 32, -31),
+          s(&E::crc, harmonicBits, radialExp), angle(&E::omega, 32, -31), angle(&E::omegaDot, 24, -43)};
+}
+
+std::vector<Field> join(std::vector<Field> a, const std::vector<Field>& b) {
+  a.insert(a.end(), b.begin(), b.end());
+  return a;
+}
+
+struct MessageLayout {
+  int number;
+  GnssSystem system;
+  int maxPrn;
+  int weekModulus;
+  std::vector<Field> fields;  // after DF002
+};
+
+const std::vector<MessageLayout>& layouts() {
+  static const std::vector<MessageLayout> all = [] {
+    std::vector<MessageLayout> v;
+    // 1019 (table 3.5-21).
+    v.push_back({1019, GnssSystem::Gps, 32, 1024,
+                 join(join({special(Slot::Prn, 6), special(Slot::Week, 10), special(Slot::Ura, 4), u(&E::codesOnL2, 2),
+                            angle(&E::idot, 14, -43), u(&E::iode, 8), special(Slot::Toc, 16, 16.0), s(&E::af2, 8, -55),
+                            s(&E::af1, 16, -43), s(&E::af0, 22, -31), u(&E::iodc, 10)},
+                           orbit(16, -5, -29, 16, 16.0)),
+                      {s(&E::tgd1, 8, -31), u(&E::health, 6), u(&E::l2pFlag, 1), special(Slot::FitFlag, 1)})});
+    // 1042 (DF488-DF515).
+    v.push_back({1042, GnssSystem::Beidou, 63, 8192,
+                 join(join({special(Slot::Prn, 6), special(Slot::Week, 13), special(Slot::Ura, 4), angle(&E::idot, 14, -43),
+                            u(&E::iode, 5), special(Slot::Toc, 17, 8.0), s(&E::af2, 11, -66), s(&E::af1, 22, -50),
+                            s(&E::af0, 24, -33), u(&E::iodc, 5)},
+                           orbit(18, -6, -31, 17, 8.0)),
+                      {{Slot::Value, 10, true, 1e-10, &E::tgd1}, {Slot::Value, 10, true, 1e-10, &E::tgd2}, u(&E::health, 1)})});
+    // 1044 (DF429-DF457).
+    v.push_back({1044, GnssSystem::Qzss, 10, 1024,
+                 join(join({special(Slot::Prn, 4), special(Slot::Toc, 16, 16.0), s(&E::af2, 8, -55), s(&E::af1, 16, -43),
+                            s(&E::af0, 22, -31), u(&E::iode, 8)},
+                           orbit(16, -5, -29, 16, 16.0)),
+                      {angle(&E::idot, 14, -43), u(&E::codesOnL2, 2), special(Slot::Week, 10), special(Slot::Ura, 4),
+                       u(&E::health, 6), s(&E::tgd1, 8, -31), u(&E::iodc, 10), special(Slot::FitFlag, 1)})});
+    // 1045 / 1046 (DF252, DF286-DF317): the same up to BGD E5a/E1, then the health of the
+    // message's signals (E5a; E5b and E1-B) into RINEX's health bits.
+    const std::vector<Field> galileo =
+        join(join({special(Slot::Prn, 6), special(Slot::Week, 12), u(&E::iode, 10), special(Slot::Sisa, 8),
+                   angle(&E::idot, 14, -43), special(Slot::Toc, 14, 60.0), s(&E::af2, 6, -59), s(&E::af1, 21, -46),
+                   s(&E::af0, 31, -34)},
+                  orbit(16, -5, -29, 14, 60.0)),
+             {s(&E::tgd1, 10, -32)});
+    v.push_back({1045, GnssSystem::Galileo, 63, 4096,
+                 join(galileo, {health(2, 4), health(1, 3), special(Slot::Spare, 7)})});
+    v.push_back({1046, GnssSystem::Galileo, 63, 4096,
+                 join(galileo, {s(&E::tgd2, 10, -32), health(2, 7), health(1, 6), health(2, 1), health(1, 0),
+                                special(Slot::Spare, 2)})});
+    return v;
+  }();
+  return all;
+}
+
+const MessageLayout* layoutOf(int number) {
+  for (const auto& l : layouts())
+    if (l.number == number) return &l;
+  return nullptr;
+}
+
+std::size_t payloadBytes(const MessageLayout& l) {
+  std::size_t bits = 12;
+  for (const auto& f : l.fields) bits += static_cast<std::size_t>(f.bits);
+  return (bits + 7) / 8;
+}
+
+constexpr int kGalileoWeekOffset = 1024;  // RINEX's Galileo week (GPS-aligned) = GST week + 1024
+
+int uraIndex(double metres) {
+  for (int i = 0; i < 15; ++i)
+    if (gpsUraMetres(i) >= metres - 1e-9) return i;
+  return 15;
+}
+
+int sisaIndex(double metres) {
+  if (metres < 0.0) return 255;  // no accuracy prediction
+  for (int i = 0; i <= 125; ++i)
+    if (galileoSisaMetres(i) >= metres - 1e-9) return i;
+  return 255;
+}
+
+// The week and seconds in the message's own time scale (BDT for BeiDou) and what maps them to GPST.
+struct Scale {
+  int weekOffset = 0;
+  double toGpst = 0.0;
+};
+Scale scaleOf(GnssSystem system) {
+  return system == GnssSystem::Beidou ? Scale{kBdtWeekOffset, kGpsMinusBdtSeconds} : Scale{};
+}
+
 }  // namespace
 
-bool decodeRtcm3GpsEphemeris(const std::vector<std::uint8_t>& payload, const GpsTime& approximate,
-                             KeplerEphemeris& e, std::string& problem) {
+bool isRtcm3KeplerEphemeris(int messageNumber) { return layoutOf(messageNumber) != nullptr; }
+
+bool decodeRtcm3KeplerEphemeris(const std::vector<std::uint8_t>& payload, const GpsTime& approximate, KeplerEphemeris& e,
+                                std::string& problem) {
   detail::BitReader r(payload);
+  const int number = static_cast<int>(r.u(12));
+  const MessageLayout* layout = layoutOf(number);
+  if (!layout) {
+    problem = "message " + std::to_string(number) + " is no Kepler ephemeris";
+    return false;
+  }
   e = KeplerEphemeris{};
-  r.skip(12);                                               // DF002
-  const int prn = static_cast<int>(r.u(6));                 // DF009
-  const int truncatedWeek = static_cast<int>(r.u(10));      // DF076
-  e.accuracy = gpsUraMetres(static_cast<int>(r.u(4)));      // DF077
-  e.codesOnL2 = static_cast<double>(r.u(2));                // DF078
-  e.idot = sc(r.s(14), -43) * kSemicircle;                  // DF079
-  e.iode = static_cast<double>(r.u(8));                     // DF071
-  const double tocSeconds = static_cast<double>(r.u(16)) * 16.0;  // DF081
-  e.af2 = sc(r.s(8), -55);                                  // DF082
-  e.af1 = sc(r.s(16), -43);                                 // DF083
-  e.af0 = sc(r.s(22), -31);                                 // DF084
-  e.iodc = static_cast<double>(r.u(10));                    // DF085
-  e.crs = sc(r.s(16), -5);                                  // DF086
-  e.deltaN = sc(r.s(16), -43) * kSemicircle;                // DF087
-  e.m0 = sc(r.s(32), -31) * kSemicircle;                    // DF088
-  e.cuc = sc(r.s(16), -29);                                 // DF089
-  e.e = sc(r.u(32), -33);                                   // DF090
-  e.cus = sc(r.s(16), -29);                                 // DF091
-  e.sqrtA = sc(r.u(32), -19);                               // DF092
-  e.toeSeconds = static_cast<double>(r.u(16)) * 16.0;       // DF093
-  e.cic = sc(r.s(16), -29);                                 // DF094
-  e.omega0 = sc(r.s(32), -31) * kSemicircle;                // DF095
-  e.cis = sc(r.s(16), -29);                                 // DF096
-  e.i0 = sc(r.s(32), -31) * kSemicircle;                    // DF097
-  e.crc = sc(r.s(16), -5);                                  // DF098
-  e.omega = sc(r.s(32), -31) * kSemicircle;                 // DF099
-  e.omegaDot = sc(r.s(24), -43) * kSemicircle;              // DF100
-  e.tgd1 = sc(r.s(8), -31);                                 // DF101
-  e.health = static_cast<double>(r.u(6));                   // DF102
-  e.l2pFlag = static_cast<double>(r.u(1));                  // DF103
-  const int fitFlag = static_cast<int>(r.u(1));             // DF137
+  int prn = 0, truncatedWeek = 0, fitFlag = 0;
+  double tocSeconds = 0.0;
+  for (const Field& f : layout->fields) {
+    const std::int64_t raw = f.isSigned ? r.s(f.bits) : static_cast<std::int64_t>(r.u(f.bits));
+    switch (f.slot) {
+      case Slot::Value: e.*f.member = static_cast<double>(raw) * f.lsb * f.unit; break;
+      case Slot::Prn: prn = static_cast<int>(raw); break;
+      case Slot::Week: truncatedWeek = static_cast<int>(raw); break;
+      case Slot::Toc: tocSeconds = static_cast<double>(raw) * f.lsb; break;
+      case Slot::Ura: e.accuracy = gpsUraMetres(static_cast<int>(raw)); break;
+      case Slot::Sisa: e.accuracy = galileoSisaMetres(static_cast<int>(raw)); break;
+      case Slot::FitFlag: fitFlag = static_cast<int>(raw); break;
+      case Slot::HealthBits: e.health += static_cast<double>(raw << f.shift); break;
+      case Slot::Spare: break;
+    }
+  }
   if (r.overrun()) {
-    problem = "1019 of " + std::to_string(payload.size()) + " bytes is too short (62 needed)";
+    problem = std::to_string(number) + " of " + std::to_string(payload.size()) + " bytes is too short (" +
+              std::to_string(payloadBytes(*layout)) + " needed)";
     return false;
   }
-  if (prn < 1 || prn > 32) {
-    problem = "1019 for GPS PRN " + std::to_string(prn);
+  if (prn < 1 || prn > layout->maxPrn) {
+    problem = std::to_string(number) + " for " + std::string(1, static_cast<char>(layout->system)) + " satellite " +
+              std::to_string(prn);
     return false;
   }
-  e.sat = {GnssSystem::Gps, prn};
-  // Fit interval (IS-GPS-200 20.3.4.4): flag 0 -> 4 h; 1 -> more than 4 h, by IODC (the table
-  // gps_lnav.cpp applies; 1019 carries the same two fields).
-  e.fitInterval = gpsFitIntervalHours(fitFlag, static_cast<int>(e.iodc));
-  // The week: DF076 near the approximate time, then moved to toe's week when toe lies across a
-  // week boundary from it (as gps_lnav.cpp does with the transmission time).
-  const int week = resolveWeekRollover(truncatedWeek, 1024, approximate);
-  setBroadcastTimes(e, week, approximate - GpsTime::fromWeekSow(week, 0.0), tocSeconds);
+  e.sat = {layout->system, prn};
+  const Scale scale = scaleOf(layout->system);
+  const GpsTime approxOwn = approximate - scale.toGpst;
+  int week = 0;
+  switch (layout->system) {
+    case GnssSystem::Gps:
+      // Fit interval (IS-GPS-200 20.3.4.4): flag 0 -> 4 h; 1 -> more than 4 h, by IODC.
+      e.fitInterval = gpsFitIntervalHours(fitFlag, static_cast<int>(e.iodc));
+      week = resolveWeekRollover(truncatedWeek, 1024, approximate);
+      break;
+    case GnssSystem::Qzss:
+      e.fitInterval = fitFlag;
+      week = resolveWeekRollover(truncatedWeek, 1024, approximate);
+      break;
+    case GnssSystem::Galileo:
+      e.galileoNav = number == 1045 ? GalileoNavType::FNav : GalileoNavType::INav;
+      e.codesOnL2 = number == 1045 ? 258 : 517;
+      week = resolveWeekRollover((truncatedWeek + kGalileoWeekOffset) % 4096, 4096, approximate);
+      break;
+    default: {  // BeiDou: the BDT week nearest the approximate time
+      const int nearWeek = approxOwn.week() - kBdtWeekOffset;
+      week = truncatedWeek + 8192 * static_cast<int>(std::lround((nearWeek - truncatedWeek) / 8192.0));
+    }
+  }
+  // Then toe's week where toe lies across a week boundary from the approximate time.
+  setBroadcastTimes(e, week, approxOwn - GpsTime::fromWeekSow(week + scale.weekOffset, 0.0), tocSeconds,
+                    scale.weekOffset, scale.toGpst);
   return true;
 }
 
-bool decodeRtcm3BeidouEphemeris(const std::vector<std::uint8_t>& payload, const GpsTime& approximate,
-                                KeplerEphemeris& e, std::string& problem) {
-  detail::BitReader r(payload);
-  e = KeplerEphemeris{};
-  r.skip(12);                                                 // DF002
-  const int prn = static_cast<int>(r.u(6));                   // DF488
-  const int truncatedWeek = static_cast<int>(r.u(13));        // DF489, BDT week mod 8192
-  e.accuracy = gpsUraMetres(static_cast<int>(r.u(4)));        // DF490 URAI (the GPS URA table)
-  e.idot = sc(r.s(14), -43) * kSemicircle;                    // DF491
-  e.iode = static_cast<double>(r.u(5));                       // DF492 AODE
-  const double tocSeconds = static_cast<double>(r.u(17)) * 8.0;  // DF493, BDT
-  e.af2 = sc(r.s(11), -66);                                   // DF494
-  e.af1 = sc(r.s(22), -50);                                   // DF495
-  e.af0 = sc(r.s(24), -33);                                   // DF496
-  e.iodc = static_cast<double>(r.u(5));                       // DF497 AODC
-  e.crs = sc(r.s(18), -6);                                    // DF498
-  e.deltaN = sc(r.s(16), -43) * kSemicircle;                  // DF499
-  e.m0 = sc(r.s(32), -31) * kSemicircle;                      // DF500
-  e.cuc = sc(r.s(18), -31);                                   // DF501
-  e.e = sc(r.u(32), -33);                                     // DF502
-  e.cus = sc(r.s(18), -31);                                   // DF503
-  e.sqrtA = sc(r.u(32), -19);                                 // DF504
-  e.toeSeconds = static_cast<double>(r.u(17)) * 8.0;          // DF505, BDT
-  e.cic = sc(r.s(18), -31);                                   // DF506
-  e.omega0 = sc(r.s(32), -31) * kSemicircle;                  // DF507
-  e.cis = sc(r.s(18), -31);                                   // DF508
-  e.i0 = sc(r.s(32), -31) * kSemicircle;                      // DF509
-  e.crc = sc(r.s(18), -6);                                    // DF510
-  e.omega = sc(r.s(32), -31) * kSemicircle;                   // DF511
-  e.omegaDot = sc(r.s(24), -43) * kSemicircle;                // DF512
-  e.tgd1 = sc(r.s(10), 0) * 1e-10;                            // DF513, 0.1 ns
-  e.tgd2 = sc(r.s(10), 0) * 1e-10;                            // DF514
-  e.health = static_cast<double>(r.u(1));                     // DF515 SatH1
-  if (r.overrun()) {
-    problem = "1042 of " + std::to_string(payload.size()) + " bytes is too short (64 needed)";
-    return false;
+std::vector<std::uint8_t> encodeRtcm3KeplerEphemeris(const KeplerEphemeris& e, std::string* problem) {
+  const auto fail = [&](const std::string& what) {
+    if (problem) *problem = e.sat.toString() + ": " + what;
+    return std::vector<std::uint8_t>{};
+  };
+  int number = 0;
+  switch (e.sat.system) {
+    case GnssSystem::Gps: number = 1019; break;
+    case GnssSystem::Beidou: number = 1042; break;
+    case GnssSystem::Qzss: number = 1044; break;
+    case GnssSystem::Galileo:
+      if (e.galileoNav == GalileoNavType::None) return fail("Galileo record of neither I/NAV nor F/NAV");
+      number = e.galileoNav == GalileoNavType::FNav ? 1045 : 1046;
+      break;
+    default: return fail("no RTCM 3 Kepler ephemeris message for this system");
   }
-  if (prn < 1 || prn > 63) {
-    problem = "1042 for BeiDou PRN " + std::to_string(prn);
-    return false;
+  const MessageLayout& layout = *layoutOf(number);
+  const Scale scale = scaleOf(e.sat.system);
+  if (e.sat.prn < 1 || e.sat.prn > layout.maxPrn) return fail("satellite number out of the message's range");
+  const int week = static_cast<int>(e.week);
+  const double tocSeconds =
+      std::fmod((e.toc - scale.toGpst) - GpsTime::fromWeekSow(week + scale.weekOffset, 0.0) + 6048000.0, 604800.0);
+  detail::BitWriter w;
+  w.u(static_cast<std::uint64_t>(number), 12);
+  for (const Field& f : layout.fields) {
+    std::int64_t raw = 0;
+    switch (f.slot) {
+      case Slot::Value:
+        if (!std::isfinite(e.*f.member) || std::abs(e.*f.member / f.unit / f.lsb) > 1e18) return fail("a value not finite");
+        raw = std::llround(e.*f.member / f.unit / f.lsb);
+        break;
+      case Slot::Prn: raw = e.sat.prn; break;
+      case Slot::Week:
+        raw = e.sat.system == GnssSystem::Galileo ? week - kGalileoWeekOffset : week;
+        raw = ((raw % layout.weekModulus) + layout.weekModulus) % layout.weekModulus;
+        break;
+      case Slot::Toc: raw = std::llround(tocSeconds / f.lsb); break;
+      case Slot::Ura: raw = uraIndex(e.accuracy); break;
+      case Slot::Sisa: raw = sisaIndex(e.accuracy); break;
+      case Slot::FitFlag:
+        // GPS: hours, more than 4 -> 1; QZSS: RINEX's flag itself.
+        raw = e.sat.system == GnssSystem::Gps ? (e.fitInterval > 4.0 ? 1 : 0) : (e.fitInterval != 0.0 ? 1 : 0);
+        break;
+      case Slot::HealthBits:
+        raw = e.health >= 0.0 && e.health < 65536.0 ? (static_cast<std::int64_t>(e.health) >> f.shift) & ((1 << f.bits) - 1)
+                                                    : (1 << f.bits) - 1;
+        break;
+      case Slot::Spare: break;
+    }
+    const std::int64_t lo = f.isSigned ? -(std::int64_t{1} << (f.bits - 1)) : 0;
+    const std::int64_t hi = f.isSigned ? (std::int64_t{1} << (f.bits - 1)) - 1 : (std::int64_t{1} << f.bits) - 1;
+    if (raw < lo || raw > hi)
+      return fail("a field of " + std::to_string(number) + " out of its " + std::to_string(f.bits) + "-bit range");
+    if (f.isSigned) w.s(raw, f.bits);
+    else w.u(static_cast<std::uint64_t>(raw), f.bits);
   }
-  e.sat = {GnssSystem::Beidou, prn};
-  // BDT week nearest the approximate time, then toe's week as for 1019.
-  const GpsTime approxBdt = approximate - kGpsMinusBdtSeconds;
-  const int nearWeek = approxBdt.week() - kBdtWeekOffset;
-  const int week = truncatedWeek + 8192 * static_cast<int>(std::lround((nearWeek - truncatedWeek) / 8192.0));
-  setBroadcastTimes(e, week, approxBdt - GpsTime::fromWeekSow(week + kBdtWeekOffset, 0.0), tocSeconds, kBdtWeekOffset,
-                    kGpsMinusBdtSeconds);
-  return true;
+  return w.bytes();
 }
 
 }  // namespace slipguard::gnss

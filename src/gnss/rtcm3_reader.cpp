@@ -55,8 +55,20 @@ void Rtcm3Decoder::onFrame(const Rtcm3Frame& frame) {
       return;
     }
     ++log_.counts.basePositions;
-  } else if (frame.messageNumber == 1019 || frame.messageNumber == 1042) {
+  } else if (isRtcm3KeplerEphemeris(frame.messageNumber)) {
     addEphemeris(frame);
+  } else if (frame.messageNumber == 1020) {
+    addGlonassEphemeris(frame);
+  } else if (frame.messageNumber == 1007 || frame.messageNumber == 1008 || frame.messageNumber == 1033) {
+    Rtcm3AntennaDescriptor descriptor = log_.antenna.value_or(Rtcm3AntennaDescriptor{});
+    std::string problem;
+    if (!decodeRtcm3AntennaDescriptor(frame.payload, descriptor, problem)) {
+      ++log_.counts.malformed;
+      warn(frame.offset, problem + "; skipped");
+      return;
+    }
+    ++log_.counts.antennaDescriptors;
+    log_.antenna = descriptor;
   } else {
     ++log_.counts.other[frame.messageNumber];
   }
@@ -66,20 +78,35 @@ void Rtcm3Decoder::addEphemeris(const Rtcm3Frame& frame) {
   KeplerEphemeris eph;
   std::string problem;
   const GpsTime now = pending_ ? pending_->time : approximate_;
-  const bool ok = frame.messageNumber == 1019 ? decodeRtcm3GpsEphemeris(frame.payload, now, eph, problem)
-                                              : decodeRtcm3BeidouEphemeris(frame.payload, now, eph, problem);
-  if (!ok) {
+  if (!decodeRtcm3KeplerEphemeris(frame.payload, now, eph, problem)) {
     ++log_.counts.malformed;
     warn(frame.offset, problem + "; skipped");
     return;
   }
   ++log_.counts.ephemerides;
-  for (const auto& k : log_.nav.kepler)
-    if (k.sat == eph.sat && k.iode == eph.iode && k.toe == eph.toe) {
-      ++log_.counts.repeatedEphemerides;
-      return;
-    }
+  if (!seenEphemerides_.insert(frame.payload).second) {
+    ++log_.counts.repeatedEphemerides;
+    return;
+  }
   log_.nav.kepler.push_back(eph);
+}
+
+void Rtcm3Decoder::addGlonassEphemeris(const Rtcm3Frame& frame) {
+  GlonassEphemeris eph;
+  std::string problem;
+  if (!decodeRtcm3GlonassEphemeris(frame.payload, pending_ ? pending_->time : approximate_, eph, problem)) {
+    ++log_.counts.malformed;
+    warn(frame.offset, problem + "; skipped");
+    return;
+  }
+  ++log_.counts.ephemerides;
+  // The channel is what MSM4/6 GLONASS carriers need (they carry none).
+  msm_.setGlonassChannel(eph.sat.prn, eph.frequencyChannel);
+  if (!seenEphemerides_.insert(frame.payload).second) {
+    ++log_.counts.repeatedEphemerides;
+    return;
+  }
+  log_.nav.glonass.push_back(eph);
 }
 
 void Rtcm3Decoder::addMsm(const Rtcm3MsmMessage& message, std::uint64_t offset) {
@@ -167,6 +194,10 @@ void Rtcm3Decoder::finish() {
   if (log_.basePosition) {
     log_.header.approxPosition = log_.basePosition->ecef;
     log_.header.antennaDeltaHen.x() = log_.basePosition->antennaHeight;
+  }
+  if (log_.antenna) {
+    log_.header.antennaType = log_.antenna->antenna;
+    if (log_.antenna->hasReceiver) log_.header.receiverType = log_.antenna->receiverType;
   }
 }
 

@@ -1,7 +1,11 @@
-// `slipguard convert rinex-rtcm3`: nagoya_static's rover.obs + base.nav into RTCM 3 (MSM7, 1019,
-// 1005), decoded by our RTCM 3 decoder and by RTKLIB's `convbin -r rtcm3` (an independent
-// decoder; its RINEX read with our reader), each compared with the input at MSM7 resolution.
+// `slipguard convert rinex-rtcm3`: nagoya_static's rover.obs + base.nav into RTCM 3 (MSM7, the
+// ephemerides 1019 / 1020 / 1042 / 1044 / 1045 / 1046, 1005, 1033), decoded by our RTCM 3 decoder
+// and by RTKLIB's `convbin -r rtcm3` (an independent decoder; its RINEX read with our reader),
+// each compared with the input at MSM7 / ephemeris-field resolution; and RTKLIB's str2str
+// re-encoding the ephemerides (an independent encoder), decoded by ours and by convbin.
+#include "gnss/ephemeris_compare.h"
 #include "gnss/observation_compare.h"
+#include "gnss/str2str_run.h"
 #include "test_support.h"
 
 #include "slipguard/gnss/rinex_nav.h"
@@ -114,6 +118,10 @@ void roundTrip(const std::string& obsPath, const std::string& navPath, const std
   EXPECT_EQ(ours.lliDiffer, 0u);
   EXPECT_EQ(ours.arcOffsetChanges, 0u);
   EXPECT_GT(ours.values, 100000u);
+  // 1033: the header's receiver and antenna types.
+  EXPECT_EQ(log.header.receiverType, header.receiverType);
+  EXPECT_EQ(log.header.antennaType, header.antennaType);
+  ASSERT_TRUE(log.antenna.has_value());
   ASSERT_TRUE(log.basePosition.has_value());
   EXPECT_LT((log.basePosition->ecef - header.approxPosition).cwiseAbs().maxCoeff(), 0.5e-4 + 1e-9);
   // 1019: the GPS records of base.nav at the fields' scale factors (relative 1e-9 covers them all).
@@ -184,4 +192,100 @@ TEST(ConvertRtcm3Command, MissingInputFailsCleanly) {
                              &output),
             0);
   EXPECT_FALSE(std::filesystem::exists(dir + "/x.rtcm3"));
+}
+
+namespace {
+
+// convbin's RINEX nav of an RTCM 3 file, every ephemeris message kept (-EPHALL: RTKLIB otherwise
+// drops a message whose IODE it has, so Galileo F/NAV after I/NAV of one IODnav).
+gnss::NavigationData convbinNav(const std::string& rtcm, const std::string& dir, const std::string& name) {
+  const std::string nav = dir + "/" + name + ".nav";
+  EXPECT_EQ(test::runCommand("cd " + dir + " && convbin -r rtcm3 -ro -EPHALL -tr 2024/06/24 08:20:00 -n " + nav + " " + rtcm),
+            0);
+  return gnss::readRinexNav(nav);
+}
+
+std::map<char, std::size_t> bySystem(const gnss::NavigationData& nav) {
+  std::map<char, std::size_t> n;
+  for (const auto& e : nav.kepler) ++n[e.sat.systemChar()];
+  for (const auto& g : nav.glonass) ++n[g.sat.systemChar()];
+  return n;
+}
+
+void printCounts(const std::string& what, const gnss::NavigationData& nav) {
+  std::cout << "[ measured ] " << what << ":";
+  for (const auto& [s, n] : bySystem(nav)) std::cout << " " << s << " " << n;
+  std::cout << "\n";
+}
+
+}  // namespace
+
+// Every ephemeris of base.nav (GPS, GLONASS, Galileo F/NAV and I/NAV, QZSS, BeiDou) through our
+// encoder: our decoder and convbin must both give the input back at the fields' resolution; then
+// str2str re-encodes what it decoded of our stream, and our decoder of its bytes must equal
+// convbin's decode of the same bytes (to RINEX's 12 printed digits).
+TEST(ConvertRtcm3Command, NagoyaEphemeridesRoundTripThroughOurDecoderConvbinAndStr2str) {
+  SLIPGUARD_REQUIRE_SHARED(rover, "nagoya_static/rover.obs");
+  SLIPGUARD_REQUIRE_SHARED(navPath, "nagoya_static/base.nav");
+  const std::string dir = test::scratchDir();
+  const std::string rtcm = dir + "/eph.rtcm3";
+  std::string output;
+  ASSERT_EQ(test::runCommand(test::slipguardBinary() + " convert rinex-rtcm3 " + rover + " " + navPath + " -o " + rtcm,
+                             &output),
+            0)
+      << output;
+  const gnss::NavigationData input = gnss::readRinexNav(navPath);
+  printCounts("base.nav records", input);
+  const GpsTime near = GpsTime::fromCalendar(2024, 6, 24, 8, 20, 0);
+  WarningLog warnings;
+  const gnss::Rtcm3Log ours = gnss::readRtcm3File(rtcm, near, &warnings);
+  EXPECT_EQ(warnings.total(), 0u) << warnings.summary();
+  EXPECT_EQ(ours.counts.repeatedEphemerides, 0u);
+  EXPECT_EQ(bySystem(ours.nav), bySystem(input));
+  using test::EphemerisTolerance;
+  const auto k = test::compareKepler(ours.nav.kepler, input.kepler, EphemerisTolerance::AtResolution);
+  const auto g = test::compareGlonass(ours.nav.glonass, input.glonass, EphemerisTolerance::AtResolution);
+  std::cout << test::describe("our decoder vs base.nav, Kepler", k) << test::describe("our decoder vs base.nav, GLONASS", g);
+  EXPECT_EQ(k.compared, input.kepler.size());
+  EXPECT_EQ(k.fieldsOutside, 0u);
+  EXPECT_EQ(g.compared, input.glonass.size());
+  EXPECT_EQ(g.fieldsOutside, 0u);
+  // The input holds broadcast values, on the fields' grids: measured within 0.0007 (Kepler) and
+  // 0.00003 (GLONASS) of half a scale factor, RINEX's 12 digits.
+  EXPECT_LT(k.worstRatio, 0.005);
+  EXPECT_LT(g.worstRatio, 0.001);
+
+  if (test::runCommand("command -v convbin") != 0) GTEST_SKIP() << "RTKLIB's convbin not on PATH (Debian package rtklib)";
+  const gnss::NavigationData viaConvbin = convbinNav(rtcm, dir, "cb");
+  printCounts("convbin's decode", viaConvbin);
+  const auto kc = test::compareKepler(viaConvbin.kepler, input.kepler, EphemerisTolerance::AtResolution, true);
+  const auto gc = test::compareGlonass(viaConvbin.glonass, input.glonass, EphemerisTolerance::AtResolution, false);
+  std::cout << test::describe("convbin vs base.nav, Kepler", kc) << test::describe("convbin vs base.nav, GLONASS", gc);
+  EXPECT_EQ(kc.compared, input.kepler.size());
+  EXPECT_EQ(kc.fieldsOutside, 0u);
+  EXPECT_EQ(gc.compared, input.glonass.size());
+  EXPECT_EQ(gc.fieldsOutside, 0u);
+  EXPECT_LT(kc.worstRatio, 0.02);  // measured 0.0067: convbin prints 12 digits of its own
+  EXPECT_LT(gc.worstRatio, 0.002);
+
+  if (!test::haveStr2str()) GTEST_SKIP() << "RTKLIB's str2str not on PATH (Debian package rtklib)";
+  const std::string rtklib = dir + "/rtklib.rtcm3";
+  test::str2strToRtcm3("file://" + rtcm + "#rtcm3", rtklib, "1019,1020,1042,1044,1045,1046", dir);
+  WarningLog warnings2;
+  const gnss::Rtcm3Log fromRtklib = gnss::readRtcm3File(rtklib, near, &warnings2);
+  EXPECT_EQ(warnings2.total(), 0u) << warnings2.summary();
+  const gnss::NavigationData reference = convbinNav(rtklib, dir, "rtklib");
+  printCounts("our decoder of str2str's stream", fromRtklib.nav);
+  printCounts("convbin's decode of str2str's stream", reference);
+  std::cout << "[ measured ] str2str's stream: " << fromRtklib.counts.ephemerides << " ephemeris messages, "
+            << fromRtklib.counts.repeatedEphemerides << " repeats\n";
+  const auto ks = test::compareKepler(fromRtklib.nav.kepler, reference.kepler, EphemerisTolerance::SameBits, false, true);
+  const auto gs = test::compareGlonass(fromRtklib.nav.glonass, reference.glonass, EphemerisTolerance::SameBits, false);
+  std::cout << test::describe("our decoder vs convbin on str2str's stream, Kepler", ks)
+            << test::describe("our decoder vs convbin on str2str's stream, GLONASS", gs);
+  EXPECT_EQ(ks.compared, reference.kepler.size());
+  EXPECT_EQ(ks.fieldsOutside, 0u);
+  EXPECT_EQ(gs.compared, reference.glonass.size());
+  EXPECT_EQ(gs.fieldsOutside, 0u);
+  EXPECT_GE(gs.compared, 19u);
 }

@@ -1,5 +1,5 @@
-// libFuzzer target: any bytes given to the RTCM 3 decoder must end in epochs, ephemerides and a
-// base position, counted warnings, or a slipguard::Error; anything else (another exception, a
+// libFuzzer target: any bytes given to the RTCM 3 decoder must end in epochs, ephemerides (Kepler
+// and GLONASS), a base position and antenna descriptor, counted warnings, or a slipguard::Error; anything else (another exception, a
 // sanitizer report, a hang, epochs out of time order, a value without its code, a different
 // result when the same bytes arrive in two chunks) is a bug. Random bytes rarely pass the
 // CRC-24Q, so half the inputs are framed here (preamble, length, CRC around the fuzzer's bytes)
@@ -8,6 +8,7 @@
 #include "slipguard/core/warnings.h"
 #include "slipguard/gnss/rtcm3_reader.h"
 
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <vector>
@@ -17,7 +18,8 @@ namespace {
 std::vector<std::uint8_t> framed(const std::uint8_t* data, std::size_t size) {
   // The first byte picks the message number's low bits so every decoder is reached.
   static const int kNumbers[] = {1074, 1075, 1076, 1077, 1084, 1085, 1086, 1087, 1094, 1095, 1096, 1097,
-                                 1114, 1115, 1116, 1117, 1124, 1125, 1126, 1127, 1005, 1006, 1019, 1230};
+                                 1114, 1115, 1116, 1117, 1124, 1125, 1126, 1127, 1005, 1006, 1019, 1230,
+                                 1020, 1042, 1044, 1045, 1046, 1007, 1008, 1033};
   std::vector<std::uint8_t> out;
   std::size_t i = 0;
   while (i < size) {
@@ -56,7 +58,12 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
           if (code.size() != 3 || !value.valid()) __builtin_trap();  // a kept value has its code
     }
     for (const auto& e : log.nav.kepler)
-      if (!(e.sqrtA >= 0.0) || e.sat.prn <= 0) __builtin_trap();
+      if (!(e.sqrtA >= 0.0) || e.sat.prn <= 0 || std::abs(e.toe - e.toc) > 302400.0) __builtin_trap();
+    for (const auto& g : log.nav.glonass)  // a GLONASS record within its slot, channel and week
+      if (g.sat.prn < 1 || g.sat.prn > 24 || g.frequencyChannel < -7 || g.frequencyChannel > 13 ||
+          !(g.messageFrameTime >= 0.0 && g.messageFrameTime < 604800.0))
+        __builtin_trap();
+    if (log.antenna && log.antenna->antenna.size() > 255) __builtin_trap();
     epochs = log.epochs.size();
   } catch (const slipguard::Error&) {
     // Bad input reported with its name: the expected outcome for most inputs.

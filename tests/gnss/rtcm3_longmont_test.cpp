@@ -2,6 +2,7 @@
 // longmont_walk UBX log (../shared/data/longmont_walk/gnss_1730.ubx) into MSM7 (1077 GPS, 1097
 // Galileo), 1019 / 1045 ephemerides and 1005 (the command of the data's SOURCE.txt), run inside
 // the test; the decoded observations are compared with our own UBX decode of the same log.
+#include "gnss/str2str_run.h"
 #include "test_support.h"
 
 #include "slipguard/core/constants.h"
@@ -21,7 +22,7 @@
 namespace slipguard::gnss {
 namespace {
 
-bool haveStr2str() { return test::runCommand("command -v str2str") == 0; }
+using test::haveStr2str;
 
 std::vector<std::uint8_t> readBytes(const std::string& path) {
   const std::string text = test::readFile(path);
@@ -58,22 +59,11 @@ bool sameEpoch(const ObservationEpoch& a, const ObservationEpoch& b) {
 
 const GpsTime kWalkDay = GpsTime::fromCalendar(2025, 8, 28, 12, 0, 0);
 
-// Runs str2str on `ubx` into `out`. str2str does not stop at the end of a file input, so it runs
-// in the background until its output has stopped growing for a second (at most 60 s), then is
-// ended by its own process id.
+// str2str on `ubx` into `dir`/walk.rtcm3, at the data's position (SOURCE.txt's command).
 std::string str2strRtcm3(const std::string& ubx, const std::string& dir,
                          const std::string& messages = "1077,1097,1019,1045,1005(10)") {
   const std::string out = dir + "/walk.rtcm3";
-  test::writeFile(dir + "/str2str.sh",
-                  "str2str -in 'file://" + ubx + "#ubx' -out 'file://" + out +
-                      "#rtcm3' -msg '" + messages + "' -p 40.0966 -105.1472 1601 &\n"
-                      "pid=$!; prev=-1\n"
-                      "for i in $(seq 1 120); do\n"
-                      "  sleep 0.5; s=$(stat -c %s '" + out + "' 2>/dev/null || echo 0)\n"
-                      "  if [ \"$s\" -gt 0 ] && [ \"$s\" = \"$prev\" ]; then break; fi; prev=$s\n"
-                      "done\n"
-                      "kill $pid; wait $pid; true\n");
-  test::runCommand("cd '" + dir + "' && bash str2str.sh");
+  test::str2strToRtcm3("file://" + ubx + "#ubx", out, messages, dir, "-p 40.0966 -105.1472 1601");
   return out;
 }
 

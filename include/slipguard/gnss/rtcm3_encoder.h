@@ -1,7 +1,8 @@
 #pragma once
-// Observation epochs, a base position and GPS ephemerides to RTCM 3 messages (the decoder's
-// inverse, rtcm3_reader.h): MSM7 (1077 GPS, 1087 GLONASS, 1097 Galileo, 1117 QZSS, 1127 BeiDou;
-// RTCM 10403.3 section 3.5.16), 1005 / 1006 (DF025-DF028) and 1019 (DF071-DF103, DF137).
+// Observation epochs and a base position to RTCM 3 messages (the decoder's inverse,
+// rtcm3_reader.h): MSM7 (1077 GPS, 1087 GLONASS, 1097 Galileo, 1117 QZSS, 1127 BeiDou; RTCM
+// 10403.3 section 3.5.16) and 1005 / 1006 (DF025-DF028); the ephemeris messages are in
+// rtcm3_ephemeris.h.
 // MSM7 carries the carrier as a phase range within +-2^-8 ms (1171 m) of the satellite's rough
 // range, so an integer number of cycles, fixed where an arc starts (a slip flag, the first
 // carrier, or a drift beyond that window, which then starts a new arc flagged as a slip), is
@@ -10,6 +11,7 @@
 // signal ID, GLONASS carriers without a channel and values outside a field's range are sent as
 // "not available" and counted.
 #include "slipguard/gnss/ephemeris.h"
+#include "slipguard/gnss/rtcm3_ephemeris.h"  // the ephemeris messages 1019-1046
 #include "slipguard/gnss/rtcm3_reader.h"
 #include "slipguard/gnss/types.h"
 
@@ -49,7 +51,5 @@ class Rtcm3MsmEncoder {
 int rtcm3LockTimeIndicator(double lockSeconds);
 /// 1005 (or 1006 when `withHeight`) of a base position.
 std::vector<std::uint8_t> encodeRtcm3BasePosition(const Rtcm3BasePosition& base, bool withHeight);
-/// 1019 of a GPS ephemeris (fields rounded to their DF scale factors).
-std::vector<std::uint8_t> encodeRtcm3GpsEphemeris(const KeplerEphemeris& eph);
 
 }  // namespace slipguard::gnss

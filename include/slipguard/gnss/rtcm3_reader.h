@@ -1,8 +1,11 @@
 #pragma once
 // An RTCM 3 stream or file to observation epochs and the base position: MSM4-7 of GPS, GLONASS,
 // Galileo, QZSS and BeiDou (rtcm3_msm.h) and 1005 / 1006 (RTCM 10403.3 section 3.5.3: station
-// ARP in ECEF, DF025-DF027, and 1006's antenna height DF028) and ephemerides 1019 (GPS) and
-// 1042 (BeiDou) (rtcm3_ephemeris.h). Epochs are assembled from the
+// ARP in ECEF, DF025-DF027, and 1006's antenna height DF028) and ephemerides 1019 (GPS), 1020
+// (GLONASS, whose frequency channel also serves later GLONASS MSM), 1042 (BeiDou), 1044 (QZSS),
+// 1045 / 1046 (Galileo F/NAV, I/NAV) (rtcm3_ephemeris.h), and the antenna / receiver descriptors
+// 1007 / 1008 / 1033 (rtcm3_antenna.h; the antenna and receiver types into the header's
+// antennaType / receiverType, which ANT # / TYPE and the ANTEX lookup read). Epochs are assembled from the
 // MSM of one epoch time: messages with the same time are merged (the multiple message bit DF393
 // says more of the epoch follow), an epoch is complete when a message of a later time arrives or
 // the stream ends. Frames failing the CRC are counted and skipped (rtcm3_frame.h); a malformed
@@ -10,6 +13,7 @@
 // types not decoded are counted. Fed bytes in chunks, so any transport can drive it.
 #include "slipguard/core/warnings.h"
 #include "slipguard/gnss/rinex_nav.h"
+#include "slipguard/gnss/rtcm3_antenna.h"
 #include "slipguard/gnss/rtcm3_frame.h"
 #include "slipguard/gnss/rtcm3_msm.h"
 #include "slipguard/gnss/types.h"
@@ -18,6 +22,7 @@
 
 #include <map>
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -34,8 +39,9 @@ struct Rtcm3BasePosition {
 struct Rtcm3MessageCounts {
   std::size_t msm = 0;            // MSM4-7 messages decoded
   std::size_t basePositions = 0;  // 1005 / 1006
-  std::size_t ephemerides = 0;    // 1019 / 1042 decoded (repeats included)
-  std::size_t repeatedEphemerides = 0;  // of those, the same satellite, IODE and toe as one kept
+  std::size_t antennaDescriptors = 0;  // 1007 / 1008 / 1033
+  std::size_t ephemerides = 0;    // 1019 / 1020 / 1042 / 1044 / 1045 / 1046 decoded (repeats included)
+  std::size_t repeatedEphemerides = 0;  // of those, byte for byte the same message as one kept
   std::size_t malformed = 0;      // messages skipped for a bad length or content
   std::size_t outOfOrder = 0;     // MSM of an epoch before the current one, skipped
   std::size_t incompleteEpochs = 0;  // epochs ended while their last message said more follow
@@ -45,10 +51,11 @@ struct Rtcm3MessageCounts {
 };
 
 struct Rtcm3Log {
-  ObservationHeader header;  // codes seen per system, GLONASS channels, first epoch, base position
+  ObservationHeader header;  // codes seen per system, GLONASS channels, first epoch, base position, antenna
   std::vector<ObservationEpoch> epochs;
   std::optional<Rtcm3BasePosition> basePosition;  // the latest 1005 / 1006
-  NavigationData nav;  // 1019 GPS and 1042 BeiDou ephemerides, each issue once, in order of arrival
+  std::optional<Rtcm3AntennaDescriptor> antenna;  // 1007 / 1008 / 1033, the latest of each field
+  NavigationData nav;  // the ephemerides (Kepler and GLONASS), each distinct message once, in order of arrival
   Rtcm3StreamStats stream;
   Rtcm3MessageCounts counts;
 };
@@ -73,6 +80,7 @@ class Rtcm3Decoder {
   void completeEpoch();
   bool decodeBasePosition(const Rtcm3Frame& frame);
   void addEphemeris(const Rtcm3Frame& frame);
+  void addGlonassEphemeris(const Rtcm3Frame& frame);
   void warn(std::uint64_t offset, const std::string& message);
 
   std::string name_;
@@ -83,6 +91,7 @@ class Rtcm3Decoder {
   std::optional<ObservationEpoch> pending_;
   bool pendingMoreFollow_ = false;
   Rtcm3Log log_;
+  std::set<std::vector<std::uint8_t>> seenEphemerides_;  // payloads kept, to skip the broadcast's repeats
 };
 
 /// Reads a whole RTCM 3 file. Throws slipguard::Error naming the file when it cannot be opened,
