@@ -5,6 +5,7 @@
 // RTCM 3 field's scale factor where one side went through an encoder (`AtResolution`), or RINEX's
 // 12 printed digits where both sides decoded the same bits (`SameBits`). The scale factors here
 // are restated from RTCM 10403.3 independently of src/gnss/rtcm3_ephemeris.cpp.
+#include "slipguard/gnss/galileo_inav.h"
 #include "slipguard/gnss/gps_lnav.h"
 #include "slipguard/gnss/rinex_nav.h"
 
@@ -90,14 +91,27 @@ inline void compareKeplerPair(const gnss::KeplerEphemeris& g, const gnss::Kepler
   const auto gv = detail_compare::keplerValues(g), wv = detail_compare::keplerValues(w);
   for (const auto& [name, value] : wv) {
     if (name == "codesOnL2" && w.sat.system == gnss::GnssSystem::Beidou) continue;  // a spare in RINEX
+    // Galileo's data sources: 1045 / 1046 carry only the message type (F/NAV 258, I/NAV 517), so
+    // an I/NAV record of E5b alone (516) or E1-B alone (513) comes back as 517.
+    if (name == "codesOnL2" && w.sat.system == gnss::GnssSystem::Galileo && t == EphemerisTolerance::AtResolution)
+      continue;
     const auto it = lsb.find(name);
     c.field(id, name, gv.at(name), value, it == lsb.end() ? 0.0 : it->second, t);  // integers: exact
   }
   if (g.toc != w.toc) c.problem(id + "toc " + g.toc.toCalendarString(0));
   if (w.sat.system == gnss::GnssSystem::Gps) c.field(id, "l2pFlag", g.l2pFlag, w.l2pFlag, 0.0, t);
-  // Accuracy: the nominal value of the URA / SISA class holding the input (encoder) or equal.
-  const double upper = t == EphemerisTolerance::AtResolution ? (w.accuracy < 0 ? 0.0 : 1.5 * w.accuracy + 0.5) : 0.0;
-  if (!(g.accuracy >= w.accuracy - 1e-9 && g.accuracy <= w.accuracy + upper + 1e-9))
+  // Accuracy: through an encoder, the nominal value of the smallest URA / SISA class holding the
+  // input (RINEX 2's 0.0 m becomes URA 0, 2.0 m); else equal.
+  double accuracy = w.accuracy;
+  if (t == EphemerisTolerance::AtResolution) {
+    const bool gal = w.sat.system == gnss::GnssSystem::Galileo;
+    accuracy = gal ? gnss::galileoSisaMetres(255) : gnss::gpsUraMetres(15);
+    for (int i = gal ? 125 : 14; i >= 0; --i) {
+      const double nominal = gal ? gnss::galileoSisaMetres(i) : gnss::gpsUraMetres(i);
+      if (w.accuracy >= 0.0 && nominal >= w.accuracy - 1e-9) accuracy = nominal;
+    }
+  }
+  if (std::abs(g.accuracy - accuracy) > 1e-9)
     c.problem(id + "accuracy " + std::to_string(g.accuracy) + " vs " + std::to_string(w.accuracy));
   if (w.sat.system == gnss::GnssSystem::Gps || w.sat.system == gnss::GnssSystem::Qzss) {
     const bool qzss = w.sat.system == gnss::GnssSystem::Qzss;

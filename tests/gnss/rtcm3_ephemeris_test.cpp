@@ -11,6 +11,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <sstream>
 #include <string>
 #include <utility>
 #include <vector>
@@ -219,6 +220,45 @@ TEST(Rtcm3Ephemeris, GlonassBadInput) {
   m = encodeRtcm3GlonassEphemeris(glonass());
   m[1] &= 0xF0, m[2] &= 0x3F;  // slot 0
   EXPECT_FALSE(decodeRtcm3GlonassEphemeris(m, kNear, out, problem));
+}
+
+// A stream of ephemeris messages with a truncated 1046, a 1020 of the wrong length and a
+// repeated 1019: the bad ones counted with their byte offsets, the repeat counted, the rest kept.
+TEST(Rtcm3Ephemeris, StreamWithBadAndRepeatedMessages) {
+  KeplerEphemeris fnav = kepler(GnssSystem::Galileo, 5);
+  fnav.galileoNav = GalileoNavType::FNav, fnav.codesOnL2 = 258;
+  auto inavShort = encodeRtcm3KeplerEphemeris(kepler(GnssSystem::Galileo, 5));
+  inavShort.resize(40);
+  auto gloShort = encodeRtcm3GlonassEphemeris(glonass());
+  gloShort.resize(30);
+  const std::vector<std::vector<std::uint8_t>> messages = {
+      encodeRtcm3KeplerEphemeris(kepler(GnssSystem::Gps, 9)), encodeRtcm3KeplerEphemeris(fnav), inavShort,
+      gloShort, encodeRtcm3GlonassEphemeris(glonass()), encodeRtcm3KeplerEphemeris(kepler(GnssSystem::Gps, 9)),
+      encodeRtcm3KeplerEphemeris(kepler(GnssSystem::Qzss, 3))};
+  std::vector<std::uint8_t> stream;
+  std::vector<std::size_t> offsets;
+  for (const auto& m : messages) {
+    offsets.push_back(stream.size());
+    const auto f = makeRtcm3Frame(m);
+    stream.insert(stream.end(), f.begin(), f.end());
+  }
+  WarningLog warnings;
+  std::ostringstream printed;
+  warnings.setSink(&printed);
+  const Rtcm3Log log = decodeRtcm3Bytes(stream, "eph.rtcm3", kNear, &warnings);
+  EXPECT_EQ(log.counts.ephemerides, 5u);
+  EXPECT_EQ(log.counts.repeatedEphemerides, 1u);
+  EXPECT_EQ(log.counts.malformed, 2u);
+  ASSERT_EQ(log.nav.kepler.size(), 3u);  // G09, E05 F/NAV, J03
+  EXPECT_EQ(log.nav.kepler[1].galileoNav, GalileoNavType::FNav);
+  EXPECT_EQ(log.nav.glonass.size(), 1u);
+  EXPECT_EQ(warnings.count("rtcm3"), 2u);
+  EXPECT_NE(printed.str().find("byte " + std::to_string(offsets[2]) + ": 1046 of 40 bytes is too short (63 needed)"),
+            std::string::npos)
+      << printed.str();
+  EXPECT_NE(printed.str().find("byte " + std::to_string(offsets[3]) + ": 1020 of 30 bytes is too short"),
+            std::string::npos)
+      << printed.str();
 }
 
 // An MSM7 of R01 whose extended satellite information says "channel unknown" (15): its carrier
