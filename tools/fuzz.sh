@@ -49,7 +49,7 @@ make_seeds compact_rinex "$SHARED"/hatanaka/*.21d "$SHARED"/hatanaka/*.crx
 mkdir -p "$BUILD/seeds"
 if command -v str2str >/dev/null && [ -f "$SHARED/longmont_walk/gnss_1730.ubx" ]; then
   timeout 5 str2str -in "file://$SHARED/longmont_walk/gnss_1730.ubx#ubx" -out "file://$BUILD/seeds/walk.rtcm3#rtcm3" \
-    -msg "1077,1097,1019" >/dev/null 2>&1 || true
+    -msg "1077,1097,1019,1042,1020,1046,1045" >/dev/null 2>&1 || true
 fi
 make_seeds rtcm3 "$BUILD/seeds/walk.rtcm3"
 
