@@ -17,6 +17,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <map>
+#include <sstream>
 
 using namespace slipguard;
 
@@ -288,4 +289,40 @@ TEST(ConvertRtcm3Command, NagoyaEphemeridesRoundTripThroughOurDecoderConvbinAndS
   EXPECT_EQ(gs.compared, reference.glonass.size());
   EXPECT_EQ(gs.fieldsOutside, 0u);
   EXPECT_GE(gs.compared, 19u);
+}
+
+// GLONASS carriers need the channel: an obs header without GLONASS SLOT / FRQ # gets it from the
+// nav file's GLONASS records, and without a nav file those carriers are not sent.
+TEST(ConvertRtcm3Command, GlonassChannelsFromTheNavFileWhenTheHeaderHasNone) {
+  SLIPGUARD_REQUIRE_SHARED(rover, "nagoya_static/rover.obs");
+  SLIPGUARD_REQUIRE_SHARED(navPath, "nagoya_static/base.nav");
+  const std::string dir = test::scratchDir();
+  std::istringstream in(test::readFile(rover));
+  std::string text, line;
+  while (std::getline(in, line))
+    if (line.find("GLONASS SLOT / FRQ #") == std::string::npos) text += line + "\n";
+  test::writeFile(dir + "/noslot.obs", text);
+  const auto glonassCarriers = [&](const std::string& obs, const std::string& nav) {
+    const std::string out = dir + "/x.rtcm3";
+    std::string output;
+    EXPECT_EQ(test::runCommand(test::slipguardBinary() + " convert rinex-rtcm3 " + obs + " " + nav + " -o " + out, &output), 0)
+        << output;
+    WarningLog warnings;
+    warnings.setSink(nullptr);
+    const gnss::Rtcm3Log log = gnss::readRtcm3File(out, GpsTime::fromCalendar(2024, 6, 24, 0, 0, 0), &warnings);
+    std::size_t n = 0;
+    for (const auto& e : log.epochs)
+      for (const auto& s : e.satellites)
+        if (s.sat.system == gnss::GnssSystem::Glonass)
+          for (const auto& [code, v] : s.values) n += code[0] == 'L';
+    return n;
+  };
+  const std::size_t withHeader = glonassCarriers(rover, navPath);
+  const std::size_t fromNav = glonassCarriers(dir + "/noslot.obs", navPath);
+  const std::size_t none = glonassCarriers(dir + "/noslot.obs", "");
+  std::cout << "[ measured ] GLONASS carriers: header channels " << withHeader << ", nav channels " << fromNav
+            << ", no channels " << none << "\n";
+  EXPECT_EQ(withHeader, 4816u);  // as measured
+  EXPECT_EQ(fromNav, withHeader);
+  EXPECT_EQ(none, 0u);
 }
