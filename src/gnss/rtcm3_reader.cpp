@@ -102,7 +102,10 @@ void Rtcm3Decoder::addGlonassEphemeris(const Rtcm3Frame& frame) {
   ++log_.counts.ephemerides;
   // The channel is what MSM4/6 GLONASS carriers need (they carry none).
   msm_.setGlonassChannel(eph.sat.prn, eph.frequencyChannel);
-  if (!seenEphemerides_.insert(frame.payload).second) {
+  // A repeat: the same message but for tk (DF107, bits 27-38), which advances every 30 s frame.
+  std::vector<std::uint8_t> key = frame.payload;
+  for (int bit = 27; bit < 39; ++bit) key[bit / 8] &= static_cast<std::uint8_t>(~(0x80u >> (bit % 8)));
+  if (!seenEphemerides_.insert(key).second) {
     ++log_.counts.repeatedEphemerides;
     return;
   }

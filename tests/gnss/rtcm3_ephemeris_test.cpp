@@ -222,8 +222,9 @@ TEST(Rtcm3Ephemeris, GlonassBadInput) {
   EXPECT_FALSE(decodeRtcm3GlonassEphemeris(m, kNear, out, problem));
 }
 
-// A stream of ephemeris messages with a truncated 1046, a 1020 of the wrong length and a
-// repeated 1019: the bad ones counted with their byte offsets, the repeat counted, the rest kept.
+// A stream of ephemeris messages with a truncated 1046, a 1020 of the wrong length, a repeated
+// 1019 and a 1020 repeated in a later frame: the bad ones counted with their byte offsets, the
+// repeats counted, the rest kept.
 TEST(Rtcm3Ephemeris, StreamWithBadAndRepeatedMessages) {
   KeplerEphemeris fnav = kepler(GnssSystem::Galileo, 5);
   fnav.galileoNav = GalileoNavType::FNav, fnav.codesOnL2 = 258;
@@ -231,10 +232,12 @@ TEST(Rtcm3Ephemeris, StreamWithBadAndRepeatedMessages) {
   inavShort.resize(40);
   auto gloShort = encodeRtcm3GlonassEphemeris(glonass());
   gloShort.resize(30);
+  GlonassEphemeris laterFrame = glonass();
+  laterFrame.messageFrameTime += 30.0;  // the same state broadcast in the next frame
   const std::vector<std::vector<std::uint8_t>> messages = {
       encodeRtcm3KeplerEphemeris(kepler(GnssSystem::Gps, 9)), encodeRtcm3KeplerEphemeris(fnav), inavShort,
       gloShort, encodeRtcm3GlonassEphemeris(glonass()), encodeRtcm3KeplerEphemeris(kepler(GnssSystem::Gps, 9)),
-      encodeRtcm3KeplerEphemeris(kepler(GnssSystem::Qzss, 3))};
+      encodeRtcm3KeplerEphemeris(kepler(GnssSystem::Qzss, 3)), encodeRtcm3GlonassEphemeris(laterFrame)};
   std::vector<std::uint8_t> stream;
   std::vector<std::size_t> offsets;
   for (const auto& m : messages) {
@@ -246,8 +249,8 @@ TEST(Rtcm3Ephemeris, StreamWithBadAndRepeatedMessages) {
   std::ostringstream printed;
   warnings.setSink(&printed);
   const Rtcm3Log log = decodeRtcm3Bytes(stream, "eph.rtcm3", kNear, &warnings);
-  EXPECT_EQ(log.counts.ephemerides, 5u);
-  EXPECT_EQ(log.counts.repeatedEphemerides, 1u);
+  EXPECT_EQ(log.counts.ephemerides, 6u);
+  EXPECT_EQ(log.counts.repeatedEphemerides, 2u);
   EXPECT_EQ(log.counts.malformed, 2u);
   ASSERT_EQ(log.nav.kepler.size(), 3u);  // G09, E05 F/NAV, J03
   EXPECT_EQ(log.nav.kepler[1].galileoNav, GalileoNavType::FNav);

@@ -42,6 +42,7 @@ struct Rtcm3MessageCounts {
   std::size_t antennaDescriptors = 0;  // 1007 / 1008 / 1033
   std::size_t ephemerides = 0;    // 1019 / 1020 / 1042 / 1044 / 1045 / 1046 decoded (repeats included)
   std::size_t repeatedEphemerides = 0;  // of those, byte for byte the same message as one kept
+                                        // (1020: but for its frame time tk)
   std::size_t malformed = 0;      // messages skipped for a bad length or content
   std::size_t outOfOrder = 0;     // MSM of an epoch before the current one, skipped
   std::size_t incompleteEpochs = 0;  // epochs ended while their last message said more follow
