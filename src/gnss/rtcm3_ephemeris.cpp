@@ -175,6 +175,11 @@ bool decodeRtcm3KeplerEphemeris(const std::vector<std::uint8_t>& payload, const 
               std::to_string(prn);
     return false;
   }
+  if (e.toeSeconds >= 604800.0 || tocSeconds >= 604800.0) {
+    problem = std::to_string(number) + " with toe / toc beyond the week (" + std::to_string(e.toeSeconds) + " / " +
+              std::to_string(tocSeconds) + " s)";
+    return false;
+  }
   e.sat = {layout->system, prn};
   const Scale scale = scaleOf(layout->system);
   const GpsTime approxOwn = approximate - scale.toGpst;

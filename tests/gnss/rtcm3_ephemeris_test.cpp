@@ -151,6 +151,11 @@ TEST(Rtcm3Ephemeris, TruncatedPayloadsAreRejected) {
   std::string problem;
   EXPECT_FALSE(decodeRtcm3KeplerEphemeris(m, kNear, e, problem));
   EXPECT_NE(problem.find("satellite 0"), std::string::npos) << problem;
+  // A 1019 toc of 65535 x 16 s, beyond the week (as a fuzzed message had).
+  m = messages[0];
+  m[7] = 0xFF, m[8] = 0xFF;  // DF081: bits 56-71
+  EXPECT_FALSE(decodeRtcm3KeplerEphemeris(m, kNear, e, problem));
+  EXPECT_NE(problem.find("beyond the week"), std::string::npos) << problem;
 }
 
 GlonassEphemeris glonass() {
