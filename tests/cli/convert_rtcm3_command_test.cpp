@@ -326,3 +326,59 @@ TEST(ConvertRtcm3Command, GlonassChannelsFromTheNavFileWhenTheHeaderHasNone) {
   EXPECT_EQ(fromNav, withHeader);
   EXPECT_EQ(none, 0u);
 }
+
+// An independent encoder's GLONASS MSM4 (1084: no channel in it) after its 1020s: str2str
+// re-encodes our stream of rover.obs as "1020,1084"; the carriers our decoder gets through the
+// 1020 channels equal the input (up to RTKLIB's integer per arc) at MSM4 resolution (DF401, 2^-29
+// ms: 0.28 mm rounded), and without the 1020s they are left out and counted.
+TEST(ConvertRtcm3Command, GlonassMsm4FromStr2strUsesThe1020Channels) {
+  SLIPGUARD_REQUIRE_SHARED(rover, "nagoya_static/rover.obs");
+  SLIPGUARD_REQUIRE_SHARED(navPath, "nagoya_static/base.nav");
+  if (!test::haveStr2str()) GTEST_SKIP() << "RTKLIB's str2str not on PATH (Debian package rtklib)";
+  const std::string dir = test::scratchDir();
+  std::string output;
+  ASSERT_EQ(test::runCommand(test::slipguardBinary() + " convert rinex-rtcm3 " + rover + " " + navPath + " -o " + dir +
+                                 "/ours.rtcm3",
+                             &output),
+            0)
+      << output;
+  const auto input = test::readAllEpochs(rover);
+  const auto decode = [&](const std::string& messages, const std::string& name) {
+    test::str2strToRtcm3("file://" + dir + "/ours.rtcm3#rtcm3", dir + "/" + name, messages, dir);
+    WarningLog warnings;
+    warnings.setSink(nullptr);
+    return gnss::readRtcm3File(dir + "/" + name, GpsTime::fromCalendar(2024, 6, 24, 0, 0, 0), &warnings);
+  };
+  const gnss::Rtcm3Log with1020 = decode("1020,1084", "msm4.rtcm3");
+  const gnss::Rtcm3Log without = decode("1084", "msm4_only.rtcm3");
+  ASSERT_EQ(with1020.epochs.size(), input.size());
+  std::size_t carriers = 0, inputCarriers = 0;
+  double worst = 0.0;
+  for (std::size_t e = 0; e < input.size(); ++e)
+    for (const auto& s : input[e].satellites) {
+      if (s.sat.system != gnss::GnssSystem::Glonass) continue;
+      const gnss::SatelliteObservation* d = with1020.epochs[e].find(s.sat);
+      for (const auto& [code, v] : s.values) {
+        if (code[0] != 'L' || !v.valid()) continue;
+        ++inputCarriers;
+        const gnss::ObservationValue* w = d ? d->find(code) : nullptr;
+        if (!w) continue;
+        ++carriers;
+        const double diff = w->value - v.value;
+        worst = std::max(worst, std::abs(diff - std::round(diff)));
+      }
+    }
+  std::size_t withoutCarriers = 0;
+  for (const auto& e : without.epochs)
+    for (const auto& s : e.satellites)
+      if (s.sat.system == gnss::GnssSystem::Glonass)
+        for (const auto& [code, v] : s.values) withoutCarriers += code[0] == 'L';
+  std::cout << "[ measured ] str2str 1020 + 1084: GLONASS carriers " << carriers << " of " << inputCarriers
+            << " in rover.obs, worst |difference| after the arc's integer " << worst << " cycles; 1084 alone: "
+            << withoutCarriers << " carriers, " << without.counts.droppedWithoutChannel << " left out for want of a channel\n";
+  EXPECT_EQ(with1020.nav.glonass.size(), 19u);
+  EXPECT_EQ(carriers, inputCarriers);
+  EXPECT_LT(worst, 0.5 * std::ldexp(1.0, -29) * 1e-3 * 299792458.0 / 0.1874 + 1e-3);  // G1 wavelength >= 0.1874 m
+  EXPECT_EQ(withoutCarriers, 0u);
+  EXPECT_EQ(without.counts.droppedWithoutChannel, carriers);
+}
