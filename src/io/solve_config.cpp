@@ -63,9 +63,7 @@ int integer(const YAML::Node& root, const std::string& key, const std::string& f
 
 }  // namespace
 
-SolveConfig readSolveConfig(const std::string& path) {
-  const YAML::Node root = loadYamlFile(path);
-  if (!root.IsMap()) throw Error("expected a YAML map of keys (rover, base, nav, ...)", path);
+bool isSolveConfigKey(const std::string& key) {
   static const std::set<std::string> known{
       "rover", "base", "nav", "base_position", "base_position_ecef", "base_position_llh", "antex", "rover_antenna", "base_antenna", "rover_antenna_delta_hen",
       "base_antenna_delta_hen", "imu", "cluster", "imu_select", "imu_noise", "mode",
@@ -73,9 +71,15 @@ SolveConfig readSolveConfig(const std::string& path) {
       "doppler_sigma_mps", "motion_q_horizontal", "motion_q_vertical", "max_gap_s", "ratio_threshold",
       "min_success_rate", "min_fixed_ambiguities", "min_fixed_per_epoch", "max_fixed_sigma_m", "max_iterations",
       "max_imu_bridge_s", "slip_repair", "slip_false_alarm", "max_slip_repair_gap_s"};
+  return known.count(key) > 0;
+}
+
+SolveConfig readSolveConfig(const std::string& path) {
+  const YAML::Node root = loadYamlFile(path);
+  if (!root.IsMap()) throw Error("expected a YAML map of keys (rover, base, nav, ...)", path);
   for (const auto& kv : root) {
     const std::string key = kv.first.as<std::string>();
-    if (!known.count(key)) throw Error("unknown key '" + key + "'", path, lineOf(kv.first));
+    if (!isSolveConfigKey(key)) throw Error("unknown key '" + key + "'", path, lineOf(kv.first));
   }
 
   SolveConfig c;

@@ -73,4 +73,7 @@ struct SolveConfig {
 /// for an input file that does not exist.
 SolveConfig readSolveConfig(const std::string& path);
 
+/// A key readSolveConfig knows (for files that carry solve keys of their own: campaign manifests).
+bool isSolveConfigKey(const std::string& key);
+
 }  // namespace slipguard::io
