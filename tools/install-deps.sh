@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Installs slipguard's build, test and plot dependencies from Debian (idempotent: apt-get runs
 # only when a package is missing). Needs root or sudo. gpsbabel is the independent reader the
-# tests check `slipguard export` (KML, GPX, NMEA) against.
+# tests check `slipguard export` (KML, GPX, NMEA) against; slurm-wlm and munge run the one-node
+# cluster of the campaign tests (the test starts and stops the daemons itself).
 set -euo pipefail
 
 PACKAGES=(
@@ -9,6 +10,7 @@ PACKAGES=(
   libceres-dev libeigen3-dev libsuitesparse-dev libgeographiclib-dev
   libyaml-cpp-dev libcli11-dev libgtest-dev libbenchmark-dev libarchive-dev
   rtklib gpsbabel python3 python3-numpy python3-matplotlib
+  slurm-wlm munge
 )
 
 missing=()
