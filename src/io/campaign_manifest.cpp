@@ -40,15 +40,26 @@ YAML::Node resolvedValue(const std::string& key, const YAML::Node& value, const 
   return list;
 }
 
-// Copies the solve keys of `from` (written in `file`) over `into`, in order; output_dir dropped.
-void mergeSolveKeys(std::vector<std::pair<std::string, YAML::Node>>& into, const YAML::Node& from,
+// A value as one line of YAML (flow style). Kept as text: a YAML::Node's assignment writes
+// through to the node it shares, so nodes must not sit in a container that moves them.
+std::string flowText(const YAML::Node& value) {
+  YAML::Emitter e;
+  e.SetDoublePrecision(17);
+  e << YAML::Flow << value;
+  return e.c_str();
+}
+
+using SolveKeys = std::vector<std::pair<std::string, std::string>>;  // key, flow YAML text; in order
+
+// Copies the solve keys of `from` (written in `file`) over `into`; output_dir dropped.
+void mergeSolveKeys(SolveKeys& into, const YAML::Node& from,
                     const std::string& file, const std::set<std::string>& campaignKeys) {
   for (const auto& kv : from) {
     const std::string key = kv.first.as<std::string>();
     if (campaignKeys.count(key)) continue;
     if (!isSolveConfigKey(key)) throw Error("unknown key '" + key + "' (not a solve configuration key)", file, lineOf(kv.first));
     if (key == "output_dir") continue;
-    YAML::Node value = resolvedValue(key, kv.second, file);
+    const std::string value = flowText(resolvedValue(key, kv.second, file));
     bool replaced = false;
     for (auto& [k, v] : into)
       if (k == key) v = value, replaced = true;
@@ -93,12 +104,10 @@ SlurmOptions readSlurm(const YAML::Node& node, const std::string& path) {
   return s;
 }
 
-std::string emit(const std::vector<std::pair<std::string, YAML::Node>>& keys) {
-  YAML::Emitter out;
-  out << YAML::BeginMap;
-  for (const auto& [k, v] : keys) out << YAML::Key << k << YAML::Value << v;
-  out << YAML::EndMap;
-  return std::string(out.c_str()) + "\n";
+std::string emit(const SolveKeys& keys) {
+  std::string text;
+  for (const auto& [k, v] : keys) text += k + ": " + v + "\n";
+  return text;
 }
 
 }  // namespace
@@ -115,7 +124,7 @@ CampaignManifest readCampaignManifest(const std::string& path) {
   m.path = path;
   m.slurm = readSlurm(root["slurm"], path);
   const std::set<std::string> campaignKeys{"name", "config", "truth", "truth_llh", "truth_ecef"};
-  std::vector<std::pair<std::string, YAML::Node>> defaults;
+  SolveKeys defaults;
   if (const YAML::Node d = root["defaults"]) {
     if (!d.IsMap()) throw Error("'defaults': expected a map of solve configuration keys", path, lineOf(d));
     mergeSolveKeys(defaults, d, path, {});

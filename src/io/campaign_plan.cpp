@@ -26,7 +26,7 @@ void writeText(const std::string& path, const std::string& text) {
 }  // namespace
 
 std::string fingerprintOf(const std::string& text) {
-  std::uint64_t h = 1469598103934665603ull;
+  std::uint64_t h = 0xcbf29ce484222325ull;  // FNV-1a 64 offset basis
   for (const unsigned char c : text) h = (h ^ c) * 1099511628211ull;
   char hex[17];
   std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(h));

@@ -79,6 +79,8 @@ TaskStatus taskStatus(const CampaignPlan& plan, const CampaignTask& task, bool l
   const std::string failed = taskMarker(plan, task, "failed");
   if (fs::exists(failed)) {
     const auto m = readMarker(failed);
+    const auto fp = m.find("fingerprint");
+    if (fp == m.end() || fp->second != task.fingerprint) return s;  // another plan's failure: to run
     s.state = TaskState::Failed;
     s.seconds = secondsOf(m);
     const auto r = m.find("reason");

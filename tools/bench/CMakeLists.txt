@@ -35,3 +35,9 @@ if(TARGET window_bench AND TARGET slipguard)
   target_compile_definitions(window_bench PRIVATE SLIPGUARD_BINARY="$<TARGET_FILE:slipguard>")
   add_dependencies(window_bench slipguard)
 endif()
+
+# campaign_bench runs slipguard (simulate, campaign -j 1 / -j 2) as child processes.
+if(TARGET campaign_bench AND TARGET slipguard)
+  target_compile_definitions(campaign_bench PRIVATE SLIPGUARD_BINARY="$<TARGET_FILE:slipguard>")
+  add_dependencies(campaign_bench slipguard)
+endif()

@@ -5,7 +5,7 @@
 //            output folder exists;
 //   running  a runner holds the lock on its running marker (flock: released by the kernel when
 //            the runner dies however it dies, so a killed task never looks running);
-//   failed   its failed marker says why (the log's tail is shown with it);
+//   failed   its failed marker, of the plan's fingerprint, says why (the log's tail is shown with it);
 //   pending  none of these (`interrupted` when a runner left a work folder or running marker).
 #include "slipguard/io/campaign_plan.h"
 
