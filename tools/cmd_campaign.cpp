@@ -137,6 +137,17 @@ void runCampaign(const CampaignOptions& o) {
                 " (the others finished); their reasons: slipguard campaign status " + plan.dir);
 }
 
+// "runner PID on HOST" from a running marker (the runner writes it once its command started).
+std::string runnerOf(const io::CampaignPlan& plan, const io::CampaignTask& task) {
+  std::ifstream in(io::taskMarker(plan, task, "running"));
+  std::string key, value, runner, host;
+  while (in >> key >> value) {
+    if (key == "runner") runner = value;
+    if (key == "host") host = value;
+  }
+  return runner.empty() ? "starting" : "runner " + runner + " on " + host;
+}
+
 void showStatus(const std::string& dir) {
   const io::CampaignPlan plan = io::readCampaignPlan(dir);
   const std::string job = io::lastSlurmJob(plan);
@@ -148,6 +159,7 @@ void showStatus(const std::string& dir) {
     const io::TaskStatus s = io::taskStatus(plan, t);
     std::printf("%-*s  %-7s", static_cast<int>(width), t.id.c_str(), io::taskStateName(s.state));
     if (s.state == io::TaskState::Done) std::printf("  %.2f s", s.seconds);
+    if (s.state == io::TaskState::Running) std::printf("  %s", runnerOf(plan, t).c_str());
     if (s.state == io::TaskState::Pending && s.interrupted) std::printf("  interrupted (a run ended without finishing it)");
     if (s.state == io::TaskState::Failed) std::printf("  %s after %.2f s; log %s", s.reason.c_str(), s.seconds, io::taskLogFile(plan, t).c_str());
     std::printf("\n");
@@ -183,9 +195,10 @@ void setupCampaign(CLI::App& app) {
   cmd->add_option("manifest", o->manifest, "Campaign manifest YAML (README \"Campaigns\")")->check(CLI::ExistingFile);
   cmd->add_option("-o,--out", o->out, "Campaign folder (created; a rerun into it runs only what is not done)");
   auto* local = cmd->add_flag("--local", o->local, "Run the tasks here, in a pool of -j processes (the default)");
-  cmd->add_option("-j,--jobs", o->jobs, "Local pool size (default: the number of CPUs)")->check(CLI::Range(1, 1024));
+  auto* jobs = cmd->add_option("-j,--jobs", o->jobs, "Local pool size (default: the number of CPUs)")->check(CLI::Range(1, 1024));
   auto* slurm = cmd->add_flag("--slurm", o->slurm, "Submit one sbatch --array job over the tasks not done");
   local->excludes(slurm);
+  jobs->excludes(slurm);
   cmd->add_option("--partition", o->slurmOptions.partition, "Slurm partition (overrides the manifest's slurm.partition)")->needs(slurm);
   cmd->add_option("--time", o->slurmOptions.time, "Slurm time limit per task, e.g. 00:30:00 (overrides slurm.time)")->needs(slurm);
   cmd->add_option("--mem", o->slurmOptions.memPerTask, "Slurm memory per task, e.g. 2G (overrides slurm.mem_per_task)")->needs(slurm);

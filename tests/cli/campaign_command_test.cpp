@@ -100,6 +100,9 @@ TEST(CampaignCommand, KilledTaskRerunsAloneOnResume) {
     else std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }
   ASSERT_GT(runner, 0) << test::readFile(log1);
+  std::string status;
+  EXPECT_EQ(test::runCommand(test::slipguardBinary() + " campaign status " + out, &status), 0) << status;
+  EXPECT_NE(status.find("nagoya          running  runner " + std::to_string(runner) + " on "), std::string::npos) << status;
   ASSERT_EQ(::kill(runner, SIGKILL), 0);
   const io::ChildExit first = io::waitChild(campaign);
   std::string log = test::readFile(log1);
