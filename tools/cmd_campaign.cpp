@@ -101,6 +101,7 @@ void runCampaign(const CampaignOptions& o) {
     else if (s == io::TaskState::Running) ++busy;  // another campaign process has it
     else todo.push_back(i);
   }
+  todo = io::largestFirst(plan.tasks, todo);
   std::printf("campaign: %zu tasks: %zu done already, %zu running elsewhere, %zu to run\n", plan.tasks.size(), done, busy,
               todo.size());
   std::fflush(stdout);

@@ -6,6 +6,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <cstdint>
 #include <cstdio>
 #include <filesystem>
@@ -23,7 +24,31 @@ void writeText(const std::string& path, const std::string& text) {
   f.commit();
 }
 
+// The bytes of a session's input files (the solve keys that name files; missing ones count 0).
+std::uintmax_t inputBytesOf(const std::string& solveConfig) {
+  const YAML::Node c = YAML::Load(solveConfig);
+  std::uintmax_t bytes = 0;
+  auto add = [&bytes](const std::string& path) {
+    std::error_code ec;
+    const std::uintmax_t n = fs::file_size(path, ec);
+    if (!ec) bytes += n;
+  };
+  for (const char* key : {"rover", "base", "nav", "imu"}) {
+    const YAML::Node n = c[key];
+    if (n && n.IsScalar()) add(n.Scalar());
+    if (n && n.IsSequence())
+      for (const auto& item : n) add(item.Scalar());
+  }
+  return bytes;
+}
+
 }  // namespace
+
+std::vector<std::size_t> largestFirst(const std::vector<CampaignTask>& tasks, std::vector<std::size_t> indices) {
+  std::stable_sort(indices.begin(), indices.end(),
+                   [&tasks](std::size_t a, std::size_t b) { return tasks[a].inputBytes > tasks[b].inputBytes; });
+  return indices;
+}
 
 std::string fingerprintOf(const std::string& text) {
   std::uint64_t h = 0xcbf29ce484222325ull;  // FNV-1a 64 offset basis
@@ -75,6 +100,7 @@ CampaignPlan writeCampaignPlan(const CampaignManifest& manifest, const std::stri
     std::string described;
     for (const std::string& a : task.arguments) described += a + "\n";
     task.fingerprint = fingerprintOf(described + s.solveConfig);
+    task.inputBytes = inputBytesOf(s.solveConfig);
     plan.tasks.push_back(task);
   }
 
@@ -100,7 +126,8 @@ CampaignPlan writeCampaignPlan(const CampaignManifest& manifest, const std::stri
   for (const CampaignTask& t : plan.tasks) {
     out << YAML::BeginMap << YAML::Key << "id" << YAML::Value << t.id << YAML::Key << "session" << YAML::Value
         << t.session << YAML::Key << "arguments" << YAML::Value << YAML::Flow << t.arguments << YAML::Key << "output"
-        << YAML::Value << t.output << YAML::Key << "fingerprint" << YAML::Value << t.fingerprint << YAML::EndMap;
+        << YAML::Value << t.output << YAML::Key << "fingerprint" << YAML::Value << t.fingerprint << YAML::Key
+        << "input_bytes" << YAML::Value << t.inputBytes << YAML::EndMap;
   }
   out << YAML::EndSeq << YAML::EndMap;
   writeText(planFile(plan.dir), std::string(out.c_str()) + "\n");
@@ -137,6 +164,7 @@ CampaignPlan readCampaignPlan(const std::string& dir) {
       t.arguments = n["arguments"].as<std::vector<std::string>>();
       t.output = n["output"].as<std::string>();
       t.fingerprint = n["fingerprint"].as<std::string>();
+      t.inputBytes = n["input_bytes"].as<std::uintmax_t>();
       plan.tasks.push_back(t);
     }
   } catch (const YAML::Exception& e) {

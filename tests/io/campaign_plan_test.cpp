@@ -90,6 +90,28 @@ TEST(CampaignPlan, TaskStatesFromMarkers) {
   EXPECT_EQ(io::taskStatus(p, p.tasks[1]).state, io::TaskState::Pending);
 }
 
+// The runners start the tasks with the largest inputs first (a long task last would end a
+// pool's run alone on one core).
+TEST(CampaignPlan, LargestInputsFirst) {
+  const std::string dir = test::scratchDir();
+  test::writeFile(dir + "/small.obs", std::string(100, 'x'));
+  test::writeFile(dir + "/big.obs", std::string(5000, 'x'));
+  test::writeFile(dir + "/imu.csv", std::string(20000, 'x'));
+  io::CampaignManifest m;
+  m.path = dir + "/m.yaml";
+  m.sessions.push_back({"s", "rover: " + dir + "/small.obs\nbase: " + dir + "/small.obs\nnav: [" + dir + "/small.obs]\n", "", {}});
+  m.sessions.push_back({"b", "rover: " + dir + "/big.obs\nbase: " + dir + "/missing.obs\n", "", {}});
+  m.sessions.push_back({"i", "rover: " + dir + "/small.obs\nimu: " + dir + "/imu.csv\ncluster: " + dir + "/big.obs\n", "", {}});
+  m.sessions.push_back({"t", "rover: " + dir + "/small.obs\nbase: " + dir + "/small.obs\nnav: " + dir + "/small.obs\n", "", {}});
+  const io::CampaignPlan p = io::writeCampaignPlan(m, dir + "/c");
+  EXPECT_EQ(p.tasks[0].inputBytes, 300u);
+  EXPECT_EQ(p.tasks[1].inputBytes, 5000u);   // a missing file counts 0 (its task fails with the reason)
+  EXPECT_EQ(p.tasks[2].inputBytes, 20100u);  // the IMU log counts, the cluster description not
+  EXPECT_EQ(io::readCampaignPlan(dir + "/c").tasks[2].inputBytes, 20100u);
+  EXPECT_EQ(io::largestFirst(p.tasks, {0, 1, 2, 3}), (std::vector<std::size_t>{2, 1, 0, 3}));
+  EXPECT_EQ(io::largestFirst(p.tasks, {3, 0}), (std::vector<std::size_t>{3, 0}));
+}
+
 TEST(CampaignPlan, SlurmArrayListAndFingerprint) {
   EXPECT_EQ(io::slurmArrayList({0, 1, 2, 3, 5, 7, 8}), "0-3,5,7-8");
   EXPECT_EQ(io::slurmArrayList({4, 2, 2, 9}), "2,4,9");

@@ -14,6 +14,8 @@
 //   DIR/.campaign/slurm/               the array job script, its logs, jobs.txt (ids submitted)
 #include "slipguard/io/campaign_manifest.h"
 
+#include <cstddef>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -26,7 +28,12 @@ struct CampaignTask {
   std::string output;                  // its output folder, relative to DIR
   std::string fingerprint;             // of the arguments and the inputs' description: a done
                                        // marker with another fingerprint is from another plan
+  std::uintmax_t inputBytes = 0;       // size of its input files: the runners start big tasks
+                                       // first, so one long task does not end a pool's run alone
 };
+
+/// Indices of `tasks` ordered by inputBytes, largest first (ties in plan order).
+std::vector<std::size_t> largestFirst(const std::vector<CampaignTask>& tasks, std::vector<std::size_t> indices);
 
 struct CampaignPlan {
   std::string dir;        // the campaign folder, absolute
