@@ -48,6 +48,10 @@ TEST(CampaignSlurm, ArrayJobMatchesLocalPoolAndScancelledTaskRerunsAlone) {
   const std::string job = jobIdIn(log);
   ASSERT_FALSE(job.empty()) << log;
   EXPECT_EQ(test::readFile(dir + "/slurm/.campaign/slurm/jobs.txt").rfind(job + " array=0-7 submitted=", 0), 0u);
+  ASSERT_EQ(test::runCommand(cluster.env() + "scontrol show job " + job, &log), 0) << log;
+  EXPECT_NE(log.find("TimeLimit=00:05:00"), std::string::npos) << log;
+  EXPECT_NE(log.find("MinMemoryNode=1000M"), std::string::npos) << log;
+  EXPECT_NE(log.find("JobName=slipguard-campaign"), std::string::npos) << log;
   for (const std::string& name : test::campaignSessionNames(false))
     test::expectSameSessionOutputs(dir + "/local", dir + "/slurm", name);
   EXPECT_EQ(test::withoutTimeColumn(test::readFile(dir + "/local/campaign_summary.csv")),
