@@ -1,5 +1,6 @@
 #include "slipguard/io/campaign_summary.h"
 
+#include "slipguard/core/error.h"
 #include "slipguard/io/atomic_file.h"
 #include "slipguard/io/campaign_task_state.h"
 #include "slipguard/io/json_writer.h"
@@ -76,7 +77,16 @@ std::vector<SessionSummary> summarizeCampaign(const CampaignPlan& plan) {
     }
     if (allDone) {
       row.status = "done";
-      scoreSession(plan, session, row);
+      try {
+        scoreSession(plan, session, row);
+      } catch (const Error& e) {  // the session's outputs do not read back: say so, score the others
+        std::fprintf(stderr, "warning: campaign summary: session %s not scored: %s\n", session.name.c_str(), e.what());
+        SessionSummary unscored;
+        unscored.session = session.name;
+        unscored.status = "unscored";
+        unscored.seconds = row.seconds;
+        row = unscored;
+      }
     }
     rows.push_back(row);
   }

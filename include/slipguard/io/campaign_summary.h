@@ -13,8 +13,9 @@ namespace slipguard::io {
 
 struct SessionSummary {
   std::string session;
-  std::string status;             // done when every task of the session is done; else the first
-                                  // of failed, running, pending found among its tasks
+  std::string status;             // done when every task of the session is done (unscored when
+                                  // its outputs do not read back); else the first of failed,
+                                  // running, pending found among its tasks
   std::size_t epochs = 0;         // solution epochs with GNSS (IMU-only Q 7 bridges left out)
   std::size_t fixed = 0;
   std::size_t slipsRepaired = 0, slipsNewArc = 0;
