@@ -78,7 +78,12 @@ SlurmSubmission submitSlurmArray(const CampaignPlan& plan, const std::vector<std
   argv.push_back(script);
 
   const std::string out = dir + "/sbatch.out";
-  const ChildExit exit = waitChild(startChild(argv, {out, false}));
+  ChildExit exit;
+  try {
+    exit = waitChild(startChild(argv, {out, false}));
+  } catch (const Error& e) {
+    throw Error(std::string(e.what()) + " (--slurm needs Slurm's sbatch and squeue on PATH)");
+  }
   const std::string text = readAll(out);
   std::istringstream lines(text);
   std::string first;

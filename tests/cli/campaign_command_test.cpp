@@ -139,4 +139,12 @@ TEST(CampaignCommand, BadManifestIsRefusedWithItsLine) {
   EXPECT_FALSE(fs::exists(dir + "/c"));
   EXPECT_EQ(test::runCommand(test::slipguardBinary() + " campaign status " + dir, &log), 1) << log;
   EXPECT_NE(log.find("not a campaign folder"), std::string::npos) << log;
+  // --slurm where there is no Slurm: the submission's failure is named; -j is the local pool's.
+  test::writeFile(dir + "/one.yaml", "sessions:\n  - {name: a, rover: r.obs, base: b.obs, nav: n.nav}\n");
+  EXPECT_EQ(test::runCommand("PATH=/nonexistent " + test::slipguardBinary() + " campaign " + dir + "/one.yaml -o " + dir +
+                             "/s --slurm", &log), 1) << log;
+  EXPECT_NE(log.find("cannot start sbatch (output to " + dir + "/s/.campaign/slurm/sbatch.out): No such file or directory "
+                     "(--slurm needs Slurm's sbatch and squeue on PATH)"), std::string::npos) << log;
+  EXPECT_EQ(test::runCommand(test::slipguardBinary() + " campaign " + dir + "/one.yaml -o " + dir + "/s --slurm -j 2", &log), 1) << log;
+  EXPECT_NE(log.find("excludes --slurm"), std::string::npos) << log;
 }
