@@ -96,6 +96,7 @@ TaskStatus runCampaignTask(const CampaignPlan& plan, const CampaignTask& task, c
   argv.insert(argv.end(), task.arguments.begin(), task.arguments.end());
   argv.insert(argv.end(), {"--out", work});
   const auto start = std::chrono::steady_clock::now();
+  const double startedUnix = std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
   ChildExit exit;
   std::string reason;
   try {
@@ -119,10 +120,10 @@ TaskStatus runCampaignTask(const CampaignPlan& plan, const CampaignTask& task, c
     published = !ec;
   }
   if (published) {
-    writeTaskMarker(taskMarker(plan, task, "done"), task.fingerprint, seconds, "");
+    writeTaskMarker(taskMarker(plan, task, "done"), task.fingerprint, seconds, "", startedUnix);
   } else {
     removeIfPresent(work);
-    writeTaskMarker(taskMarker(plan, task, "failed"), task.fingerprint, seconds, reason);
+    writeTaskMarker(taskMarker(plan, task, "failed"), task.fingerprint, seconds, reason, startedUnix);
   }
   fs::remove(running);  // still locked: nobody saw it free before the marker existed
   return taskStatus(plan, task, true);

@@ -28,8 +28,8 @@ std::map<std::string, std::string> readMarker(const std::string& path) {
   return fields;
 }
 
-double secondsOf(const std::map<std::string, std::string>& m) {
-  const auto it = m.find("seconds");
+double numberOf(const std::map<std::string, std::string>& m, const std::string& key) {
+  const auto it = m.find(key);
   if (it == m.end()) return 0.0;
   try {
     return std::stod(it->second);
@@ -72,7 +72,8 @@ TaskStatus taskStatus(const CampaignPlan& plan, const CampaignTask& task, bool l
     const auto fp = m.find("fingerprint");
     if (fp != m.end() && fp->second == task.fingerprint && fs::is_directory(taskOutputDir(plan, task))) {
       s.state = TaskState::Done;
-      s.seconds = secondsOf(m);
+      s.seconds = numberOf(m, "seconds");
+      s.startedUnix = numberOf(m, "started");
       return s;
     }
   }
@@ -82,7 +83,8 @@ TaskStatus taskStatus(const CampaignPlan& plan, const CampaignTask& task, bool l
     const auto fp = m.find("fingerprint");
     if (fp == m.end() || fp->second != task.fingerprint) return s;  // another plan's failure: to run
     s.state = TaskState::Failed;
-    s.seconds = secondsOf(m);
+    s.seconds = numberOf(m, "seconds");
+    s.startedUnix = numberOf(m, "started");
     const auto r = m.find("reason");
     s.reason = r == m.end() ? "unknown" : r->second;
     return s;
@@ -103,9 +105,11 @@ std::vector<std::string> taskLogTail(const CampaignPlan& plan, const CampaignTas
   return {tail.begin(), tail.end()};
 }
 
-void writeTaskMarker(const std::string& path, const std::string& fingerprint, double seconds, const std::string& reason) {
+void writeTaskMarker(const std::string& path, const std::string& fingerprint, double seconds, const std::string& reason,
+                     double startedUnix) {
   AtomicFile f(path);
   f.stream() << "fingerprint " << fingerprint << "\nseconds " << seconds << "\n";
+  if (startedUnix > 0) f.stream() << std::fixed << "started " << startedUnix << "\n" << std::defaultfloat;
   if (!reason.empty()) f.stream() << "reason " << reason << "\n";
   f.commit();
 }

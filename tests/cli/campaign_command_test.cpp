@@ -6,10 +6,12 @@
 #include "cli/campaign_test_inputs.h"
 #include "test_support.h"
 
+#include "slipguard/io/campaign_task_state.h"
 #include "slipguard/io/child_process.h"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <csignal>
 #include <chrono>
 #include <filesystem>
@@ -31,6 +33,23 @@ namespace fs = std::filesystem;
 
 fs::file_time_type mtime(const std::string& path) { return fs::last_write_time(path); }
 
+// The most tasks of a campaign folder that ran at the same time (from their markers' start
+// times and durations; needs no clock of this test, so no speed of the machine).
+int mostAtOnce(const std::string& dir) {
+  const io::CampaignPlan plan = io::readCampaignPlan(dir);
+  std::vector<std::pair<double, int>> events;  // (time, +1 start / -1 end); ends sort first
+  for (const io::CampaignTask& t : plan.tasks) {
+    const io::TaskStatus s = io::taskStatus(plan, t);
+    EXPECT_GT(s.startedUnix, 0.0) << t.id;
+    events.emplace_back(s.startedUnix, 1);
+    events.emplace_back(s.startedUnix + s.seconds, -1);
+  }
+  std::sort(events.begin(), events.end());
+  int now = 0, most = 0;
+  for (const auto& e : events) most = std::max(most, now += e.second);
+  return most;
+}
+
 }  // namespace
 
 TEST(CampaignCommand, PoolOfTwoMatchesOneProcessAndOnlyTheBadSessionFails) {
@@ -47,6 +66,8 @@ TEST(CampaignCommand, PoolOfTwoMatchesOneProcessAndOnlyTheBadSessionFails) {
   ASSERT_EQ(test::runCommand(campaign + " -o " + dir + "/j1 -j 1 --no-plot", &log), 1) << log;
 
   for (const std::string& name : test::campaignSessionNames(false)) test::expectSameSessionOutputs(dir + "/j2", dir + "/j1", name);
+  EXPECT_EQ(mostAtOnce(dir + "/j2"), 2);  // the pool ran two at a time, never more
+  EXPECT_EQ(mostAtOnce(dir + "/j1"), 1);
   EXPECT_FALSE(fs::exists(dir + "/j2/bad"));  // a failed task leaves no output folder
   EXPECT_FALSE(fs::exists(dir + "/j2/.campaign/work/bad"));
   const std::string summary = test::readFile(dir + "/j2/campaign_summary.csv");

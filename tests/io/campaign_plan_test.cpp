@@ -77,11 +77,12 @@ TEST(CampaignPlan, TaskStatesFromMarkers) {
   EXPECT_DOUBLE_EQ(failed.seconds, 1.5);
 
   // Done needs the marker and the output folder.
-  io::writeTaskMarker(io::taskMarker(p, a, "done"), a.fingerprint, 2.25, "");
+  io::writeTaskMarker(io::taskMarker(p, a, "done"), a.fingerprint, 2.25, "", 1798088343.125);
   EXPECT_EQ(io::taskStatus(p, a).state, io::TaskState::Failed);
   std::filesystem::create_directories(io::taskOutputDir(p, a));
   EXPECT_EQ(io::taskStatus(p, a).state, io::TaskState::Done);
   EXPECT_DOUBLE_EQ(io::taskStatus(p, a).seconds, 2.25);
+  EXPECT_DOUBLE_EQ(io::taskStatus(p, a).startedUnix, 1798088343.125);
 
   // The manifest changed the session's configuration: those markers are another plan's.
   p = io::writeCampaignPlan(twoSessions(dir, "10"), dir + "/c");

@@ -94,8 +94,12 @@ int main(int argc, char** argv) {
     return 1;
   }
   std::printf("  8 sessions, %d runs each (median, min-max):\n", repeats);
-  std::printf("    -j 1:  %.2f s (%.2f-%.2f) wall, %.2f s CPU\n", t[0].seconds, t[0].minSeconds, t[0].maxSeconds, t[0].cpuSeconds);
-  std::printf("    -j %d:  %.2f s (%.2f-%.2f) wall, %.2f s CPU\n", jobs, t[1].seconds, t[1].minSeconds, t[1].maxSeconds, t[1].cpuSeconds);
+  // CPU / wall: the cores the campaign had on average (one process alone on an idle machine: ~1;
+  // well below 1 for -j 1 means other work took the cores, and then -j 2 cannot gain).
+  std::printf("    -j 1:  %.2f s (%.2f-%.2f) wall, %.2f s CPU, CPU/wall %.2f\n", t[0].seconds, t[0].minSeconds,
+              t[0].maxSeconds, t[0].cpuSeconds, t[0].cpuSeconds / t[0].seconds);
+  std::printf("    -j %d:  %.2f s (%.2f-%.2f) wall, %.2f s CPU, CPU/wall %.2f\n", jobs, t[1].seconds, t[1].minSeconds,
+              t[1].maxSeconds, t[1].cpuSeconds, t[1].cpuSeconds / t[1].seconds);
   std::printf("  speed-up -j %d / -j 1: %.2fx (issue 25 asks >= 1.7x on 2 idle cores)\n", jobs, t[0].seconds / t[1].seconds);
   return 0;
 }

@@ -23,6 +23,7 @@ struct TaskStatus {
   TaskState state = TaskState::Pending;
   std::string reason;     // failed: how it ended ("exit code 1", "killed by signal 15 (Terminated)")
   double seconds = 0.0;   // done / failed: the command's wall time
+  double startedUnix = 0.0;  // done / failed: when it started (seconds since 1970, the runner's clock)
   bool interrupted = false;
 };
 
@@ -33,7 +34,9 @@ TaskStatus taskStatus(const CampaignPlan& plan, const CampaignTask& task, bool l
 /// The last `lines` non-empty lines of a task's log (empty when it has none).
 std::vector<std::string> taskLogTail(const CampaignPlan& plan, const CampaignTask& task, std::size_t lines = 5);
 
-/// Writes a marker through AtomicFile: `fingerprint`, `seconds` and `reason` lines.
-void writeTaskMarker(const std::string& path, const std::string& fingerprint, double seconds, const std::string& reason);
+/// Writes a marker through AtomicFile: `fingerprint`, `seconds`, `started` (when > 0) and `reason`
+/// (when given) lines.
+void writeTaskMarker(const std::string& path, const std::string& fingerprint, double seconds, const std::string& reason,
+                     double startedUnix = 0.0);
 
 }  // namespace slipguard::io
