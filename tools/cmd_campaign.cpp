@@ -185,7 +185,8 @@ int runTask(const CampaignOptions& o) {
       if (fd >= 0) ::close(fd);
     }
   }
-  return s.state == io::TaskState::Done ? 0 : 1;
+  // Running: another runner has the task (a second submission over the same folder): not a failure.
+  return s.state == io::TaskState::Done || s.state == io::TaskState::Running ? 0 : 1;
 }
 
 void setupCampaign(CLI::App& app) {

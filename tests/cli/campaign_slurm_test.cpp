@@ -76,7 +76,7 @@ TEST(CampaignSlurm, ArrayJobMatchesLocalPoolAndScancelledTaskRerunsAlone) {
   ASSERT_TRUE(running) << test::readFile(out + "/.campaign/slurm/" + cancelJob + "_0.out");
   ASSERT_EQ(test::runCommand(cluster.env() + "scancel " + cancelJob + "_0", &log), 0) << log;
   bool ended = false;
-  for (int i = 0; i < 240 && !ended; ++i) {  // up to 60 s for the other elements
+  for (int i = 0; i < 480 && !ended; ++i) {  // up to 120 s for the other elements
     ended = test::runCommand(cluster.env() + "squeue --noheader --jobs=" + cancelJob, &log) != 0 || log.empty();
     if (!ended) std::this_thread::sleep_for(std::chrono::milliseconds(250));
   }

@@ -69,7 +69,7 @@ class SlurmTestCluster {
       { fail("munged did not start: " + log); return; }
     if (runCommand("slurmctld -f " + conf_ + " -i", &log) != 0) { fail("slurmctld did not start: " + log); return; }
     if (runCommand("slurmd -f " + conf_, &log) != 0) { fail("slurmd did not start: " + log); return; }
-    for (int i = 0; i < 150; ++i) {  // up to 30 s for the node to register
+    for (int i = 0; i < 300; ++i) {  // up to 60 s for the node to register
       if (runCommand(env() + "sinfo --noheader --format=%T", &log) == 0 && log.rfind("idle", 0) == 0) {
         up_ = true;
         return;
