@@ -5,7 +5,8 @@
 // starts from an empty campaign folder, without the summary's PNG (a serial step after the pool);
 // the two are interleaved so load from other work on the machine falls on both alike. Reports
 // the median wall and CPU time of each, the speed-up (target: >= 1.7 on 2 cores) and the load
-// average before and after, since the machine may be shared.
+// average before and after and what two busy loops get against one, since the machine may be
+// shared.
 // Usage: campaign_bench [--repeats N (3)] [--jobs J (2)] [--work DIR]
 // Environment: SLIPGUARD_SHARED_DATA, SLIPGUARD_BIN as for solve_bench.
 #include "bench_process.h"
@@ -13,6 +14,8 @@
 
 #include <cstdio>
 #include <cstring>
+#include <ctime>
+#include <thread>
 #include <string>
 
 namespace {
@@ -42,6 +45,23 @@ std::string manifest(const std::string& d, const fs::path& work) {
          "/cssrlib_078/SEPT078M.21P], base_position_ecef: [-3959400.631, 3385704.533, 3667523.111]}\n" +
          sim("static", "sim_static", false) + sim("static_imu", "sim_static", true) + sim("drive", "sim_drive", false) +
          sim("drive_imu", "sim_drive", true);
+}
+
+// CPU seconds that `threads` busy loops get in `seconds` of wall time: how much of the machine
+// this bench can have right now (2 cores idle: 2 loops get twice what 1 gets).
+double busyLoopCpu(int threads, double seconds) {
+  timespec a{}, b{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &a);
+  std::vector<std::thread> loops;
+  const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+  for (int i = 0; i < threads; ++i)
+    loops.emplace_back([end] {
+      volatile unsigned long n = 0;
+      while (std::chrono::steady_clock::now() < end) n = n + 1;
+    });
+  for (auto& t : loops) t.join();
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &b);
+  return (b.tv_sec - a.tv_sec) + 1e-9 * (b.tv_nsec - a.tv_nsec);
 }
 
 }  // namespace
@@ -87,6 +107,9 @@ int main(int argc, char** argv) {
     };
   };
   std::printf("  load average (1, 5, 15 min) before: %s; %ld CPUs online\n", loadAverage().c_str(), sysconf(_SC_NPROCESSORS_ONLN));
+  const double one = busyLoopCpu(1, 2.0), two = busyLoopCpu(2, 2.0);
+  std::printf("  busy loops for 2 s: 1 thread got %.2f s CPU, 2 threads %.2f s (%.2fx: the parallelism to be had now)\n", one,
+              two, two / one);
   const std::vector<Timed> t = timeInterleaved(repeats, {run(1), run(jobs)});
   std::printf("  load average after: %s\n", loadAverage().c_str());
   if (!t[0].ok || !t[1].ok) {
