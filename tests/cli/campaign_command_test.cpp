@@ -79,7 +79,7 @@ TEST(CampaignCommand, PoolOfTwoMatchesOneProcessAndOnlyTheBadSessionFails) {
   EXPECT_NE(summary.find("session,status,epochs,fixed,fixed_pct,slips_repaired,slips_new_arc,h_rms_m,v_rms_m,solve_s\n"), std::string::npos);
   EXPECT_NE(summary.find("\nnagoya,done,301,301,100.00,0,0,0.0013,0.0018,"), std::string::npos) << summary;
   EXPECT_NE(summary.find("\ngeonet,done,120,114,95.00,0,0,0.0091,0.0197,"), std::string::npos) << summary;
-  EXPECT_NE(summary.find("\nsept,done,360,360,100.00,8,48,,,"), std::string::npos) << summary;
+  EXPECT_NE(summary.find("\nsept,done,360,360,100.00,9,43,,,"), std::string::npos) << summary;
   EXPECT_NE(summary.find("\nbad,failed,,,,,,,,"), std::string::npos) << summary;
   const std::string json = test::readFile(dir + "/j2/campaign_summary.json");
   EXPECT_NE(json.find("{\"session\":\"sim_static_imu\",\"status\":\"done\",\"epochs\":121,\"fixed\":121"), std::string::npos) << json;

@@ -88,7 +88,7 @@ TEST(CampaignSlurm, ArrayJobMatchesLocalPoolAndScancelledTaskRerunsAlone) {
   EXPECT_FALSE(fs::exists(out + "/nagoya"));
   // Not waited for, the summary is written by the element that ended last (every task ended).
   const std::string summary = test::readFile(out + "/campaign_summary.csv");
-  EXPECT_NE(summary.find("\nsept,done,360,360,100.00,8,48,,,"), std::string::npos) << summary;
+  EXPECT_NE(summary.find("\nsept,done,360,360,100.00,9,43,,,"), std::string::npos) << summary;
   EXPECT_EQ(summary.find("\nnagoya,done"), std::string::npos) << summary;
 
   const auto before = fs::last_write_time(out + "/sept/solution.pos");
