@@ -36,6 +36,12 @@ if(TARGET window_bench AND TARGET slipguard)
   add_dependencies(window_bench slipguard)
 endif()
 
+# campaign_bench runs slipguard (simulate, campaign -j 1 / -j 2) as child processes.
+if(TARGET campaign_bench AND TARGET slipguard)
+  target_compile_definitions(campaign_bench PRIVATE SLIPGUARD_BINARY="$<TARGET_FILE:slipguard>")
+  add_dependencies(campaign_bench slipguard)
+endif()
+
 # stream_latency_bench runs str2str casters and slipguard solve on their streams as child processes.
 if(TARGET stream_latency_bench AND TARGET slipguard)
   target_compile_definitions(stream_latency_bench PRIVATE SLIPGUARD_BINARY="$<TARGET_FILE:slipguard>")
