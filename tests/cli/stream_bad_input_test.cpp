@@ -93,18 +93,20 @@ TEST(StreamBadInput, CrcErrorEveryHundredMessagesAndATruncatedLastOne) {
     at += length;
   }
   bytes.resize(last + (bytes.size() - last) / 2);  // the last message cut in half
-  ASSERT_EQ(corrupted, 1);  // 199 frames in 30 epochs: frame 100
+  ASSERT_EQ(corrupted, frames / 100);
+  ASSERT_GE(corrupted, 1);
   int port = 0;
   const int listener = listenLoopback(port);
   auto server = std::async(std::launch::async, [&] { serveOnce(listener, bytes); });
   std::string err;
   ASSERT_EQ(solveWith(f, "tcp://127.0.0.1:" + std::to_string(port), err), 0) << err;
   const std::string summary = readFile(f.dir + "/out/summary.json");
-  EXPECT_EQ(jsonNumber(summary, "bad_frames"), 1) << summary;
+  EXPECT_EQ(jsonNumber(summary, "bad_frames"), corrupted) << summary;
   // The lost frame's epoch is solved without that system's satellites; the cut message's epoch
   // is completed at the stream's end: every epoch is there.
   EXPECT_EQ(jsonNumber(summary, "epochs"), 30) << summary;
-  EXPECT_GE(jsonNumber(summary, "rtcm3"), 2) << summary;  // the CRC error and the truncated frame
+  EXPECT_GE(jsonNumber(summary, "rtcm3"), corrupted + 1) << summary;  // the CRC errors and the truncated frame
+  std::cout << frames << " frames, " << corrupted << " with a CRC error\n";
   EXPECT_NE(err.find("RTCM 3 CRC error; frame skipped"), std::string::npos) << err;
   EXPECT_NE(err.find("truncated RTCM 3 frame"), std::string::npos) << err;
   ::close(listener);
