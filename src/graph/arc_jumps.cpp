@@ -95,7 +95,7 @@ std::vector<TestedRow> testedRows(const std::vector<ArcJump>& jumps, const Eigen
 ArcJumpValidation resolveArcJumps(std::vector<ArcJump>& jumps, const Eigen::MatrixXd& covariance, const AmbiguityArcs& arcs,
                                   const std::map<char, std::vector<char>>& bands,
                                   const gnss::AmbiguityResolutionOptions& options, double maxSigma,
-                                  double modelFalseAlarm, double jumpSigmaFloor, bool dropWorstFitting) {
+                                  double modelFalseAlarm, double jumpSigmaFloor) {
   ArcJumpValidation out;
   std::set<std::size_t> pivots;
   const std::vector<TestedRow> rows = testedRows(jumps, covariance, arcs, maxSigma, pivots);
@@ -146,8 +146,10 @@ ArcJumpValidation resolveArcJumps(std::vector<ArcJump>& jumps, const Eigen::Matr
   std::vector<bool> fits(r.final.fixedIndices.size(), true);
   for (auto& [epoch, members] : byEpoch) {
     // The epoch's fit with the batch's own covariance predicts the merge's cost rise; the test
-    // allows for the multipath floor on top. Where it fails (dropWorstFitting), the worst-fitting
-    // jumps leave the epoch one at a time while most of them stay, and the rest is tested again.
+    // allows for the multipath floor on top. Where it fails, the worst-fitting jumps leave the
+    // epoch one at a time while most of them stay (one satellite's burst among clean jumps
+    // there), and the rest is tested again; a failure shared by most jumps (a bridge's common
+    // error) leaves the whole epoch float.
     auto test = [&](const std::vector<std::size_t>& kept, double& fit, Eigen::VectorXd& z) {
       const Eigen::Index n = static_cast<Eigen::Index>(kept.size());
       Eigen::VectorXd e(n);
@@ -166,7 +168,7 @@ ArcJumpValidation resolveArcJumps(std::vector<ArcJump>& jumps, const Eigen::Matr
     double fit = 0;
     Eigen::VectorXd z;
     bool passed = test(kept, fit, z);
-    while (!passed && dropWorstFitting && 2 * (kept.size() - 1) > members.size()) {
+    while (!passed && 2 * (kept.size() - 1) > members.size()) {
       Eigen::Index worst = 0;
       z.maxCoeff(&worst);
       kept.erase(kept.begin() + worst);
@@ -208,7 +210,7 @@ ArcJumpValidation resolveArcJumpBlocks(std::vector<ArcJump>& jumps, const std::v
                                        const std::vector<Eigen::MatrixXd>& covariances, const AmbiguityArcs& arcs,
                                        const std::map<char, std::vector<char>>& bands,
                                        const gnss::AmbiguityResolutionOptions& options, double maxSigma,
-                                       double modelFalseAlarm, double jumpSigmaFloor, bool dropWorstFitting) {
+                                       double modelFalseAlarm, double jumpSigmaFloor) {
   if (blocks.size() != covariances.size()) throw Error("arc jumps: one covariance per block expected");
   ArcJumpValidation out;
   bool anyFixed = false;
@@ -216,8 +218,7 @@ ArcJumpValidation resolveArcJumpBlocks(std::vector<ArcJump>& jumps, const std::v
   for (std::size_t b = 0; b < blocks.size(); ++b) {
     std::vector<ArcJump> sub;
     for (const std::size_t k : blocks[b]) sub.push_back(jumps[k]);
-    const ArcJumpValidation v = resolveArcJumps(sub, covariances[b], arcs, bands, options, maxSigma, modelFalseAlarm, jumpSigmaFloor,
-                                                dropWorstFitting);
+    const ArcJumpValidation v = resolveArcJumps(sub, covariances[b], arcs, bands, options, maxSigma, modelFalseAlarm, jumpSigmaFloor);
     for (std::size_t i = 0; i < sub.size(); ++i) jumps[blocks[b][i]] = sub[i];
     out.tested += v.tested;
     out.validated += v.validated;

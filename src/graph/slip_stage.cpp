@@ -232,7 +232,7 @@ EstimatedBreaks estimateBreaks(SessionProblem& problem, const std::map<CarrierKe
   e.blocks = jumpBlocks(e.jumps, problem.arcs(), repairEpochs, options.maxJumpsPerDecision);
   if (const auto covariances = estimateArcJumps(problem, e.jumps, e.blocks))
     e.validation = resolveArcJumpBlocks(e.jumps, e.blocks, *covariances, problem.arcs(), session.bands, options.validation,
-                                        options.maxJumpSigma, options.costFalseAlarm, options.jumpSigmaFloor, true);
+                                        options.maxJumpSigma, options.costFalseAlarm, options.jumpSigmaFloor);
   else
     e.validation.reason = "the arcs' covariance could not be computed";
   return e;

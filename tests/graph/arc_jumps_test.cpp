@@ -78,16 +78,13 @@ TEST(ArcJumps, AnEpochThatDoesNotFitItsIntegersStaysFloat) {
 TEST(ArcJumps, OneMisfitAmongCleanJumpsLeavesTheEpochAlone) {
   // Four satellites break at epoch 5; G04's jump is 0.2 cycles off (a multipath burst biasing its
   // arc), the others within 0.01. The epoch fails as a whole (0.2 / 0.02 = 10 sigma); G04 leaves
-  // it and the three others fit: with the batch's rule they keep their integers, G04 stays
-  // float; with the window's the whole epoch stays float.
+  // it and the three others fit: they keep their integers, G04 stays float.
   std::vector<ArcJump> jumps;
   const AmbiguityArcs arcs = arcsBreakingAt({"G01", "G02", "G03", "G04"}, 5, jumps);
   const double floats[4] = {3.01, -0.005, 2.0, -1.8};
   for (std::size_t i = 0; i < 4; ++i) jumps[i].floatCycles = floats[i], jumps[i].sigma = 0.02;
   const Eigen::MatrixXd C = Eigen::MatrixXd::Identity(4, 4) * 0.02 * 0.02;
-  ArcJumpValidation v = resolveArcJumps(jumps, C, arcs, kBands, kOptions, 0.25, 1e-3, 0.0);  // the window's rule
-  EXPECT_EQ(v.validated, 0);
-  v = resolveArcJumps(jumps, C, arcs, kBands, kOptions, 0.25, 1e-3, 0.0, true);  // the batch's
+  const ArcJumpValidation v = resolveArcJumps(jumps, C, arcs, kBands, kOptions, 0.25, 1e-3, 0.0);
   EXPECT_EQ(v.epochsFailingModelTest, 1);
   ASSERT_TRUE(jumps[0].integer && jumps[1].integer && jumps[2].integer);
   EXPECT_EQ(*jumps[0].integer, 3);
@@ -104,7 +101,7 @@ TEST(ArcJumps, AMisfitSharedByMostJumpsLeavesTheWholeEpochFloat) {
   const double floats[4] = {3.2, 0.15, 2.0, -1.8};
   for (std::size_t i = 0; i < 4; ++i) jumps[i].floatCycles = floats[i], jumps[i].sigma = 0.02;
   const Eigen::MatrixXd C = Eigen::MatrixXd::Identity(4, 4) * 0.02 * 0.02;
-  const ArcJumpValidation v = resolveArcJumps(jumps, C, arcs, kBands, kOptions, 0.25, 1e-3, 0.0, true);
+  const ArcJumpValidation v = resolveArcJumps(jumps, C, arcs, kBands, kOptions, 0.25, 1e-3, 0.0);
   EXPECT_EQ(v.epochsFailingModelTest, 1);
   EXPECT_EQ(v.validated, 0);
   for (const auto& j : jumps) EXPECT_FALSE(j.integer);

@@ -16,14 +16,11 @@
 // validates gets its integer; the others stay float (new arcs, fixed later on their own).
 // The ratio test only compares the best integers with the second best; the jumps of one epoch
 // must also fit their integers: (J - k)^T Q^-1 (J - k) within the chi-square quantile of their
-// number at modelFalseAlarm, else that epoch's jumps stay float (a bridge too long for the
-// IMU's error model leaves its jumps biased by more than their sigma). With dropWorstFitting (the
-// batch, whose merges the cost check tests again afterwards: slip_stage.h), the worst-fitting
-// jump leaves a failing epoch (float) and the rest are tested again, as long as most of the
-// epoch's jumps stay (one satellite's multipath burst among clean jumps); a misfit most of them
-// share still leaves the whole epoch float (a bridge's common error may put a few of them near
-// wrong integers). The window, without that check afterwards, does not: with it, its multipath
-// burst drive got a wrong repair and a wrong fixed DD. The test adds
+// number at modelFalseAlarm. Where they do not, the worst-fitting jump leaves the epoch (float)
+// and the rest are tested again, as long as most of the epoch's jumps stay (one satellite's
+// multipath burst among clean jumps); a misfit most of them share leaves the whole epoch float
+// (a bridge too long for the IMU's error model biases every jump by more than its sigma, and a
+// few of them may then sit near wrong integers). The test adds
 // jumpSigmaFloor^2 to each jump's variance: the covariance takes carrier noise as white, while
 // real multipath, correlated over minutes, biases each arc's mean by millimetres (nagoya_static:
 // float jumps 4-6 formal sigmas, 0.01-0.04 cycles, off their true integers).
@@ -66,7 +63,7 @@ struct ArcJumpValidation {
 ArcJumpValidation resolveArcJumps(std::vector<ArcJump>& jumps, const Eigen::MatrixXd& covariance, const AmbiguityArcs& arcs,
                                   const std::map<char, std::vector<char>>& bands,
                                   const gnss::AmbiguityResolutionOptions& options, double maxSigma,
-                                  double modelFalseAlarm, double jumpSigmaFloor, bool dropWorstFitting = false);
+                                  double modelFalseAlarm, double jumpSigmaFloor);
 
 /// resolveArcJumps block by block, each validated on its own; the counts and the fit summed,
 /// the ratio the smallest and the success rate the product over the blocks that fixed, the
@@ -75,6 +72,6 @@ ArcJumpValidation resolveArcJumpBlocks(std::vector<ArcJump>& jumps, const std::v
                                        const std::vector<Eigen::MatrixXd>& covariances, const AmbiguityArcs& arcs,
                                        const std::map<char, std::vector<char>>& bands,
                                        const gnss::AmbiguityResolutionOptions& options, double maxSigma,
-                                       double modelFalseAlarm, double jumpSigmaFloor, bool dropWorstFitting = false);
+                                       double modelFalseAlarm, double jumpSigmaFloor);
 
 }  // namespace slipguard::graph
