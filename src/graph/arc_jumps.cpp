@@ -144,44 +144,28 @@ ArcJumpValidation resolveArcJumps(std::vector<ArcJump>& jumps, const Eigen::Matr
   for (std::size_t i = 0; i < r.final.fixedIndices.size(); ++i)
     byEpoch[arcs[jumps[rows[static_cast<std::size_t>(r.final.fixedIndices[i])].jump].after].firstEpoch].push_back(i);
   std::vector<bool> fits(r.final.fixedIndices.size(), true);
-  for (auto& [epoch, members] : byEpoch) {
-    // The epoch's fit with the batch's own covariance predicts the merge's cost rise; the test
-    // allows for the multipath floor on top. Where it fails, the worst-fitting jumps leave the
-    // epoch one at a time while most of them stay (one satellite's burst among clean jumps
-    // there), and the rest is tested again; a failure shared by most jumps (a bridge's common
-    // error) leaves the whole epoch float.
-    auto test = [&](const std::vector<std::size_t>& kept, double& fit, Eigen::VectorXd& z) {
-      const Eigen::Index n = static_cast<Eigen::Index>(kept.size());
-      Eigen::VectorXd e(n);
-      Eigen::MatrixXd Qe(n, n);
-      for (Eigen::Index x = 0; x < n; ++x) {
-        const Eigen::Index ix = r.final.fixedIndices[kept[static_cast<std::size_t>(x)]];
-        e(x) = a(ix) - r.final.integers(static_cast<Eigen::Index>(kept[static_cast<std::size_t>(x)]));
-        for (Eigen::Index y = 0; y < n; ++y) Qe(x, y) = Q(ix, r.final.fixedIndices[kept[static_cast<std::size_t>(y)]]);
-      }
-      fit = e.dot(Qe.ldlt().solve(e));
-      Qe.diagonal().array() += jumpSigmaFloor * jumpSigmaFloor;
-      z = e.array().abs() / Qe.diagonal().array().sqrt();
-      return e.dot(Qe.ldlt().solve(e)) <= chiSquareUpperQuantile(static_cast<int>(n), modelFalseAlarm);
-    };
-    std::vector<std::size_t> kept = members;
-    double fit = 0;
-    Eigen::VectorXd z;
-    bool passed = test(kept, fit, z);
-    while (!passed && 2 * (kept.size() - 1) > members.size()) {
-      Eigen::Index worst = 0;
-      z.maxCoeff(&worst);
-      kept.erase(kept.begin() + worst);
-      passed = test(kept, fit, z);
+  for (const auto& [epoch, members] : byEpoch) {
+    const Eigen::Index n = static_cast<Eigen::Index>(members.size());
+    Eigen::VectorXd e(n);
+    Eigen::MatrixXd Qe(n, n);
+    for (Eigen::Index x = 0; x < n; ++x) {
+      const Eigen::Index ix = r.final.fixedIndices[members[static_cast<std::size_t>(x)]];
+      e(x) = a(ix) - r.final.integers(static_cast<Eigen::Index>(members[static_cast<std::size_t>(x)]));
+      for (Eigen::Index y = 0; y < n; ++y) Qe(x, y) = Q(ix, r.final.fixedIndices[members[static_cast<std::size_t>(y)]]);
     }
-    if (passed) {
+    // The fit with the batch's own covariance predicts the merge's cost rise; the test allows
+    // for the multipath floor on top.
+    const double fit = e.dot(Qe.ldlt().solve(e));
+    Qe.diagonal().array() += jumpSigmaFloor * jumpSigmaFloor;
+    const double F = e.dot(Qe.ldlt().solve(e));
+    if (F <= chiSquareUpperQuantile(static_cast<int>(n), modelFalseAlarm)) {
       out.fitOfValidated += fit;
-      for (const std::size_t i : kept)
-        jumps[rows[static_cast<std::size_t>(r.final.fixedIndices[i])].jump].fit = fit / static_cast<double>(kept.size());
+      for (const std::size_t i : members)
+        jumps[rows[static_cast<std::size_t>(r.final.fixedIndices[i])].jump].fit = fit / static_cast<double>(n);
+      continue;
     }
-    for (const std::size_t i : members)
-      if (!passed || std::find(kept.begin(), kept.end(), i) == kept.end()) fits[i] = false;
-    if (!passed || kept.size() < members.size()) ++out.epochsFailingModelTest;
+    for (const std::size_t i : members) fits[i] = false;
+    ++out.epochsFailingModelTest;
   }
   // A cluster's common shift is arbitrary for every DD: the pivot takes its float jump rounded
   // (the priors' phase-minus-code estimate), the others their validated difference on top.

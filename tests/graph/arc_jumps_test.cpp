@@ -1,7 +1,6 @@
 // Validation of arc jumps on given floats and covariances: well-determined jumps get their
 // integers, a poorly determined one stays float, an epoch whose jumps do not fit their integers
-// stays float as a whole unless most of them fit without the worst (those then keep theirs), and
-// a tunnel cluster (every arc of a group breaking at one epoch) is
+// stays float as a whole, and a tunnel cluster (every arc of a group breaking at one epoch) is
 // resolved in its differences with the pivot's common shift rounded.
 #include "slipguard/graph/arc_jumps.h"
 
@@ -73,38 +72,6 @@ TEST(ArcJumps, AnEpochThatDoesNotFitItsIntegersStaysFloat) {
   EXPECT_EQ(v.epochsFailingModelTest, 0);
   ASSERT_TRUE(jumps[0].integer);
   EXPECT_EQ(*jumps[0].integer, 7);
-}
-
-TEST(ArcJumps, OneMisfitAmongCleanJumpsLeavesTheEpochAlone) {
-  // Four satellites break at epoch 5; G04's jump is 0.2 cycles off (a multipath burst biasing its
-  // arc), the others within 0.01. The epoch fails as a whole (0.2 / 0.02 = 10 sigma); G04 leaves
-  // it and the three others fit: they keep their integers, G04 stays float.
-  std::vector<ArcJump> jumps;
-  const AmbiguityArcs arcs = arcsBreakingAt({"G01", "G02", "G03", "G04"}, 5, jumps);
-  const double floats[4] = {3.01, -0.005, 2.0, -1.8};
-  for (std::size_t i = 0; i < 4; ++i) jumps[i].floatCycles = floats[i], jumps[i].sigma = 0.02;
-  const Eigen::MatrixXd C = Eigen::MatrixXd::Identity(4, 4) * 0.02 * 0.02;
-  const ArcJumpValidation v = resolveArcJumps(jumps, C, arcs, kBands, kOptions, 0.25, 1e-3, 0.0);
-  EXPECT_EQ(v.epochsFailingModelTest, 1);
-  ASSERT_TRUE(jumps[0].integer && jumps[1].integer && jumps[2].integer);
-  EXPECT_EQ(*jumps[0].integer, 3);
-  EXPECT_EQ(*jumps[1].integer, 0);
-  EXPECT_EQ(*jumps[2].integer, 2);
-  EXPECT_FALSE(jumps[3].integer);
-}
-
-TEST(ArcJumps, AMisfitSharedByMostJumpsLeavesTheWholeEpochFloat) {
-  // Three of four jumps 0.15-0.2 cycles off (a bridge's common error): no majority fits, so
-  // none is taken, not even the one that fits alone.
-  std::vector<ArcJump> jumps;
-  const AmbiguityArcs arcs = arcsBreakingAt({"G01", "G02", "G03", "G04"}, 5, jumps);
-  const double floats[4] = {3.2, 0.15, 2.0, -1.8};
-  for (std::size_t i = 0; i < 4; ++i) jumps[i].floatCycles = floats[i], jumps[i].sigma = 0.02;
-  const Eigen::MatrixXd C = Eigen::MatrixXd::Identity(4, 4) * 0.02 * 0.02;
-  const ArcJumpValidation v = resolveArcJumps(jumps, C, arcs, kBands, kOptions, 0.25, 1e-3, 0.0);
-  EXPECT_EQ(v.epochsFailingModelTest, 1);
-  EXPECT_EQ(v.validated, 0);
-  for (const auto& j : jumps) EXPECT_FALSE(j.integer);
 }
 
 TEST(ArcJumps, TunnelClusterResolvedInItsDifferences) {

@@ -16,11 +16,8 @@
 // validates gets its integer; the others stay float (new arcs, fixed later on their own).
 // The ratio test only compares the best integers with the second best; the jumps of one epoch
 // must also fit their integers: (J - k)^T Q^-1 (J - k) within the chi-square quantile of their
-// number at modelFalseAlarm. Where they do not, the worst-fitting jump leaves the epoch (float)
-// and the rest are tested again, as long as most of the epoch's jumps stay (one satellite's
-// multipath burst among clean jumps); a misfit most of them share leaves the whole epoch float
-// (a bridge too long for the IMU's error model biases every jump by more than its sigma, and a
-// few of them may then sit near wrong integers). The test adds
+// number at modelFalseAlarm, else that epoch's jumps stay float (a bridge too long for the
+// IMU's error model leaves its jumps biased by more than their sigma). The test adds
 // jumpSigmaFloor^2 to each jump's variance: the covariance takes carrier noise as white, while
 // real multipath, correlated over minutes, biases each arc's mean by millimetres (nagoya_static:
 // float jumps 4-6 formal sigmas, 0.01-0.04 cycles, off their true integers).
