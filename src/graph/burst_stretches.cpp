@@ -1,5 +1,6 @@
 #include "slipguard/graph/burst_stretches.h"
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <tuple>
@@ -38,6 +39,9 @@ std::vector<BurstStretch> findBurstStretches(const SessionProblem& problem, cons
 
   std::vector<BurstStretch> out;
   std::map<std::tuple<gnss::SatId, std::string, int>, double> residuals;  // filled at the first stretch
+  // Per carrier, the first kept epoch after its latest stretch (arcs come in time order): the
+  // next stretch does not grow back into it.
+  std::map<std::pair<gnss::SatId, std::string>, int> keptAfter;
   for (const auto& after : arcs) {
     if (isPiece(after) || !breakFromPrevious(after) || !isPiece(arcs[after.previous])) continue;
     std::vector<int> pieces;  // latest first
@@ -67,12 +71,15 @@ std::vector<BurstStretch> findBurstStretches(const SessionProblem& problem, cons
       return it != residuals.end() && it->second > options.edgeResidualSigmas;
     };
     const AmbiguityArc& before = arcs[s.before];
-    while (s.firstEpoch - 1 >= before.firstEpoch + 1 && shows(s.firstEpoch - 1) &&
+    const auto previous = keptAfter.find({s.sat, s.code});
+    const int floor = std::max(before.firstEpoch, previous == keptAfter.end() ? -1 : previous->second);
+    while (s.firstEpoch - 1 > floor && shows(s.firstEpoch - 1) &&
            time(first.firstEpoch) - time(s.firstEpoch - 1) <= options.maxPieceSeconds)
       --s.firstEpoch;
     while (s.afterEpoch + 1 <= after.lastEpoch && shows(s.afterEpoch) &&
            time(s.afterEpoch) - time(after.firstEpoch) < options.maxPieceSeconds)
       s.lastEpoch = s.afterEpoch++;
+    keptAfter[{s.sat, s.code}] = s.afterEpoch;
     out.push_back(s);
   }
   return out;

@@ -487,12 +487,13 @@ void SessionReader::checkBasePosition(const gnss::ObservationEpoch& base, bool l
   if (s.baseSpp.empty()) return;
   session_.baseSpp = medianOf(s.baseSpp);
   session_.baseSppEpochs = static_cast<int>(s.baseSpp.size());
-  session_.baseSppOffsetM = (session_.baseSpp - session_.basePosition).norm();
+  // The single-point solution is the antenna's: against the ARP (marker + DELTA H/E/N).
+  session_.baseSppOffsetM = (session_.baseSpp - session_.baseArp).norm();
   if (session_.baseSppOffsetM <= kMaxBaseSppOffsetM) return;
   char text[400];
-  const Geodetic g = ecefToGeodetic(session_.basePosition), p = ecefToGeodetic(session_.baseSpp);
+  const Geodetic g = ecefToGeodetic(session_.baseArp), p = ecefToGeodetic(session_.baseSpp);
   std::snprintf(text, sizeof text,
-                "the base position (%s: lat %.7f, lon %.7f, h %.2f m) is %.1f m from the base's own single-point "
+                "the base antenna (%s: lat %.7f, lon %.7f, h %.2f m) is %.1f m from the base's own single-point "
                 "solution over its first %d epochs (lat %.7f, lon %.7f, h %.2f m): a wrong datum, a forgotten antenna "
                 "height or another station's coordinates?",
                 session_.basePositionSource == "config" ? "from the config" : "the base file's APPROX POSITION XYZ",

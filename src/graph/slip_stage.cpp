@@ -189,7 +189,11 @@ void recordBurstStretches(const std::vector<BurstStretch>& stretches, const std:
     };
     if (d != result.decisions.end()) {
       describe(*d, at);
+      // (a cost check's undo keeps its note and says the burst too; common_shift stays as scored)
       if (d->note.empty()) d->note = "burst";
+      else if (d->note != "common_shift") d->note += ";burst";
+    } else {
+      at = -1;  // (the break after a stretch always has a decision; should it not, none is hidden)
     }
     for (const int e : s.breakEpochs) {
       if (e == at) continue;

@@ -171,7 +171,7 @@ SolveConfig readSolveConfig(const std::string& path) {
     throw Error("give one of base_position_ecef, base_position_llh and base_position: header, not several", path);
   if (basePositionKeys == 0)
     throw Error("the base position is not given: add base_position_ecef: [x, y, z] or base_position_llh: [lat_deg, "
-                "lon_deg, h_m] (the base antenna's surveyed point), or base_position: header to use the base "
+                "lon_deg, h_m] (the base's surveyed marker; its ANTENNA: DELTA H/E/N is added), or base_position: header to use the base "
                 "file's APPROX POSITION XYZ",
                 path);
   if (root["base_position"]) {

@@ -38,7 +38,10 @@ struct BurstStretch {
 /// each shorter than maxPieceSeconds, between a longer arc before and one after, where at least
 /// one of the run's breaks is `undecided` (called with the arc a break starts). Each stretch
 /// grows into the arcs around it over the epochs next to it that the burst still shows in
-/// (edgeResidualSigmas), keeping at least one epoch of the arc after it.
+/// (edgeResidualSigmas; up to maxPieceSeconds each side, so the carrier dropped may span up to
+/// maxStretchSeconds + 2 maxPieceSeconds), keeping at least one epoch of the arc before it, of
+/// the arc after it and of whatever the carrier's previous stretch kept. Each band of a
+/// satellite grows on its own (its span may differ from the other band's).
 std::vector<BurstStretch> findBurstStretches(const SessionProblem& problem, const BurstStretchOptions& options,
                                              double maxGapSeconds, const std::function<bool(int arc)>& undecided);
 

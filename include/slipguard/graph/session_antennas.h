@@ -21,8 +21,8 @@ namespace slipguard::graph {
 Eigen::Vector3d antennaReferencePoint(const Eigen::Vector3d& marker, const Eigen::Vector3d& deltaHen);
 
 /// The inverse: the marker under an ARP `arp` (ECEF) with the offset `deltaHen` (up, east, north
-/// in the local level at the ARP; the level frames of marker and ARP differ by < 1e-6 rad per
-/// 10 m, 1e-5 mm over a 2 m pole).
+/// in the local level at the ARP; the level frames of marker and ARP differ by 1.6e-6 rad per
+/// 10 m, 3e-6 mm over a 2 m pole).
 Eigen::Vector3d markerOf(const Eigen::Vector3d& arp, const Eigen::Vector3d& deltaHen);
 
 class SessionAntennas {

@@ -56,7 +56,8 @@ struct SlipDecisionRecord {
   std::string note;          // common_shift: its integer set a tunnel cluster's common shift
                              // (arc_jumps.h); half_cycle: a float jump k + 1/2 (the new arc stays float);
                              // cost_check: validated, but its merge failed the cost check and was undone;
-                             // burst: one of a burst stretch's breaks (burst_stretches.h)
+                             // burst: one of a burst stretch's breaks (burst_stretches.h; cost_check;burst:
+                             // its jump across, undone by the cost check)
   std::string status;       // repaired | new_arc | rejected
 };
 
