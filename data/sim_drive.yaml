@@ -102,6 +102,8 @@ gnss:
                                           # burst_phase_m [0.02], burst_code_m [1.0]
   iono_residual_per_km: 3.0e-4            # rover-only extra ionosphere, fraction of the delay per km of baseline
   tropo_residual_m: 0.0                   # rover-only zenith troposphere error, mapped 1/sin(el) [0]
+  # tropo_wet_sigma_m: 0.015             # each receiver's residual zenith wet delay, drawn N(0, this) [0]
+  # tropo_wet_walk_m_per_sqrt_h: 0.01     # ... then a random walk of this (m per sqrt h), mapped 1/sin(el) [0]
   receiver_clock_drift: 1.0e-8            # receivers' clock drift bound, s/s [1e-8]
   # rover_pco_enu_m: [0, 0, 0.10]         # antenna phase-centre offset east/north/up from the ARP [0 0 0]
   # base_pco_enu_m: [0, 0, 0]             # the same at the base (solve with an antex: that has them)

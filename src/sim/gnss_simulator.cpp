@@ -43,6 +43,8 @@ struct Receiver {
   std::map<gnss::SatId, ArcState> arcs;
   std::mt19937_64 rng;
   std::mt19937_64 burstRng;  // multipath bursts: a stream of their own, the other noise unchanged
+  std::mt19937_64 tropoRng;  // the residual wet delay: likewise
+  double wetZenith = 0.0;    // residual zenith wet delay (m), a random walk
 };
 
 struct PendingSlip {
@@ -102,6 +104,8 @@ GnssRunSummary GnssSimulator::run(const std::string& roverPath, const std::strin
     rx.rover = r == 0;
     rx.rng.seed(streamSeed(sc.seed, kSeedGnssNoise, static_cast<std::uint64_t>(r)));
     rx.burstRng.seed(streamSeed(sc.seed, kSeedMultipathBursts, static_cast<std::uint64_t>(r)));
+    rx.tropoRng.seed(streamSeed(sc.seed, kSeedTroposphere, static_cast<std::uint64_t>(r)));
+    if (g.tropo_wet_sigma_m > 0.0) rx.wetZenith = g.tropo_wet_sigma_m * std::normal_distribution<double>(0.0, 1.0)(rx.tropoRng);
     std::mt19937_64 clockRng(streamSeed(sc.seed, kSeedClock, static_cast<std::uint64_t>(r)));
     std::uniform_real_distribution<double> u(-1.0, 1.0);
     rx.clock0 = 1e-4 * u(clockRng);
@@ -172,6 +176,8 @@ GnssRunSummary GnssSimulator::run(const std::string& roverPath, const std::strin
   const double mpPhi = std::exp(-dt / g.multipath_tau_s), mpDrive = std::sqrt(1.0 - mpPhi * mpPhi);
   const double burstPhi = std::exp(-dt / 1.0), burstDrive = std::sqrt(1.0 - burstPhi * burstPhi);
   const double burstStart = g.multipath_bursts_per_min / 60.0 * dt;  // probability per epoch and satellite
+  const double wetStep = g.tropo_wet_walk_m_per_sqrt_h * std::sqrt(dt / 3600.0);  // per epoch, 1 sigma
+  std::normal_distribution<double> wetN01(0.0, 1.0);  // its own (a distribution may keep a draw of its engine)
   std::normal_distribution<double> n01(0.0, 1.0);
   std::uniform_real_distribution<double> u01(0.0, 1.0);
   std::map<gnss::SatId, bool> roverSeen;
@@ -185,6 +191,7 @@ GnssRunSummary GnssSimulator::run(const std::string& roverPath, const std::strin
 
     for (int r = 0; r < 2; ++r) {
       Receiver& rx = receivers[r];
+      if (k > 0 && wetStep > 0.0) rx.wetZenith += wetStep * wetN01(rx.tropoRng);
       const double clock = rx.clock0 + rx.clockDrift * tRel;
       const GpsTime reception = tag - clock;  // the tag runs ahead of GPST by the clock offset
       Eigen::Vector3d pos = sc.base_ecef, vel = Eigen::Vector3d::Zero();
@@ -333,7 +340,8 @@ GnssRunSummary GnssSimulator::run(const std::string& roverPath, const std::strin
                                       ? gnss::klobucharDelay(ionosphere_.gpsAlpha, ionosphere_.gpsBeta, tag, llh, geo.azel)
                                       : 0.0;
         const double ionoL1 = ionoL1Base * (1.0 + (rx.rover ? g.iono_residual_per_km * baselineKm * ionoGain[sat] : 0.0));
-        const double tropo = gnss::saastamoinenDelay(llh, el) + (rx.rover ? g.tropo_residual_m / sinEl : 0.0);
+        const double tropo =
+            gnss::saastamoinenDelay(llh, el) + ((rx.rover ? g.tropo_residual_m : 0.0) + rx.wetZenith) / sinEl;
         const double clockTerm = kSpeedOfLight * (clock - geo.state.clockBias);
         const double clockRate = kSpeedOfLight * (rx.clockDrift - geo.state.clockDrift);
         const double mpScale = std::exp(-el * constants::kRadToDeg / 20.0);

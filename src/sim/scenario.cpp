@@ -237,7 +237,7 @@ void parseBoard(const YAML::Node& n, BoardSpec& board, double duration_s, const 
 void parseGnss(const YAML::Node& n, GnssSpec& g, bool& enabled, const std::string& file) {
   checkKeys(n, {"enabled", "rate_hz", "constellation", "nav_file", "systems", "signals", "elevation_mask_deg", "code_sigma_m",
                 "phase_sigma_m", "doppler_sigma_hz", "multipath", "iono_residual_per_km", "tropo_residual_m",
-                "receiver_clock_drift", "rover_pco_enu_m", "base_pco_enu_m"},
+                "tropo_wet_sigma_m", "tropo_wet_walk_m_per_sqrt_h", "receiver_clock_drift", "rover_pco_enu_m", "base_pco_enu_m"},
             "gnss", file);
   enabled = optBool(n, "enabled", true, file);
   g.rate_hz = optDouble(n, "rate_hz", g.rate_hz, file);
@@ -294,11 +294,13 @@ void parseGnss(const YAML::Node& n, GnssSpec& g, bool& enabled, const std::strin
   }
   g.iono_residual_per_km = optDouble(n, "iono_residual_per_km", g.iono_residual_per_km, file);
   g.tropo_residual_m = optDouble(n, "tropo_residual_m", g.tropo_residual_m, file);
+  g.tropo_wet_sigma_m = optDouble(n, "tropo_wet_sigma_m", g.tropo_wet_sigma_m, file);
+  g.tropo_wet_walk_m_per_sqrt_h = optDouble(n, "tropo_wet_walk_m_per_sqrt_h", g.tropo_wet_walk_m_per_sqrt_h, file);
   g.receiver_clock_drift = optDouble(n, "receiver_clock_drift", g.receiver_clock_drift, file);
   if (n["rover_pco_enu_m"]) g.rover_pco_enu_m = io::yamlVector3(n, "rover_pco_enu_m", file);
   if (n["base_pco_enu_m"]) g.base_pco_enu_m = io::yamlVector3(n, "base_pco_enu_m", file);
   for (double v : {g.code_sigma_m, g.phase_sigma_m, g.doppler_sigma_hz, g.multipath_code_m, g.multipath_phase_m,
-                   g.iono_residual_per_km, g.tropo_residual_m})
+                   g.iono_residual_per_km, g.tropo_residual_m, g.tropo_wet_sigma_m, g.tropo_wet_walk_m_per_sqrt_h})
     if (v < 0.0) throw Error("gnss: noise and residual levels must be >= 0", file, lineOf(n));
 }
 

@@ -93,6 +93,11 @@ struct GnssSpec {
   double multipath_burst_code_m = 1.0;
   double iono_residual_per_km = 2e-6;  // fraction of the ionospheric delay per km of baseline... see sim
   double tropo_residual_m = 0.0;        // zenith wet residual, applied rover-only
+  // A residual zenith wet delay of each receiver (what a model leaves): drawn N(0, sigma) at the
+  // start, then a random walk (m per sqrt hour), mapped 1/sin(el) (not the estimator's Niell
+  // function: the model mismatch stays in the data). A stream of its own: 0 leaves the rest unchanged.
+  double tropo_wet_sigma_m = 0.0;
+  double tropo_wet_walk_m_per_sqrt_h = 0.0;
   double receiver_clock_drift = 1e-8;   // s/s (rover and base start with different offsets)
   // A phase-centre offset of each receiver's antenna (east, north, up from the simulated point,
   // which stays the ARP): code and carrier are to ARP + PCO (to first order, range - PCO . e).

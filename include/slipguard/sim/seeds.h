@@ -17,6 +17,7 @@ enum SeedPurpose : std::uint64_t {
   kSeedClock = 6,
   kSeedAmbiguity = 7,
   kSeedMultipathBursts = 8,
+  kSeedTroposphere = 9,
 };
 
 }  // namespace slipguard::sim
