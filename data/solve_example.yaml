@@ -35,6 +35,8 @@ doppler_sigma_mps: 0.05
 # Motion between GNSS epochs without IMU (GNSS-only): white-noise acceleration, spectral density (m^2/s^3).
 motion_q_horizontal: 1.0
 motion_q_vertical: 0.1
+# ionosphere: auto                       # off | weighted | float; auto: off below 6 km, weighted beyond
+# troposphere: auto                      # model | estimate; auto: estimate beyond 8 km or 200 m of height
 # max_gap_s: 1.5                         # a signal missing longer starts a new ambiguity arc
                                          # (default 1.5 x the rover's interval)
 # Integer ambiguity resolution (LAMBDA, wide-lane first, partial fixing).

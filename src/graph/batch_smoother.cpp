@@ -79,14 +79,18 @@ SmootherOptions smootherOptions(const io::SolveConfig& config, double interval) 
   o.slips.enabled = config.slipRepair;
   o.slips.steps.falseAlarm = config.slipFalseAlarm;
   o.slips.maxRepairGapS = config.maxSlipRepairGapSeconds;
+  o.ionosphere = ionosphereMode(config.ionosphere);
+  o.troposphere = troposphereMode(config.troposphere);
   return o;
 }
 
 SmootherResult runBatchSmoother(Session& session, std::unique_ptr<SessionProblem>& problemPtr,
                                 const SmootherOptions& options, const io::ProgressFn& progress) {
   SmootherResult result;
+  SessionProblemOptions problemOptions = options.problem;
+  problemOptions.atmosphere = result.atmosphere = chooseAtmosphere(options.ionosphere, options.troposphere, session);
   const auto built = std::chrono::steady_clock::now();
-  problemPtr = std::make_unique<SessionProblem>(session, options.problem);
+  problemPtr = std::make_unique<SessionProblem>(session, problemOptions);
   result.buildSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - built).count();
   problemPtr->setRobust(false);
   result.stages.push_back(runStage(*problemPtr, "float", options.maxIterations, progress));
@@ -101,7 +105,7 @@ SmootherResult runBatchSmoother(Session& session, std::unique_ptr<SessionProblem
     result.repreintegrated += again;
     if (again > 0) result.stages.push_back(runStage(*problemPtr, "float_robust_reintegrated", options.maxIterations, progress));
   }
-  result.slips = runSlipStage(session, problemPtr, options.problem, options.slips, [&](SessionProblem& p, const std::string& name) {
+  result.slips = runSlipStage(session, problemPtr, problemOptions, options.slips, [&](SessionProblem& p, const std::string& name) {
     result.stages.push_back(runStage(p, name, options.maxIterations, progress));
   });
 

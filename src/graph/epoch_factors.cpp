@@ -4,14 +4,17 @@
 #include "factors/attitude_prior_factor.h"
 #include "factors/attitude_random_walk_factor.h"
 #include "factors/bias_random_walk_factor.h"
+#include "factors/dd_atmosphere_terms.h"
 #include "factors/dd_carrier_factor.h"
 #include "factors/dd_doppler_factor.h"
 #include "factors/dd_pseudorange_factor.h"
 #include "factors/imu_preintegration_factor.h"
 #include "factors/prior_factor.h"
 #include "factors/white_noise_acceleration_factor.h"
+#include "slipguard/core/constants.h"
 #include "slipguard/core/earth.h"
 #include "slipguard/core/frames.h"
+#include "slipguard/gnss/niell_mapping.h"
 
 #include <cmath>
 
@@ -31,11 +34,41 @@ double baseTermOf(const SatelliteGeometry& s, const SatelliteGeometry& r, const 
   return (s.baseRange - r.baseRange) - model;
 }
 
+// Adds a DD code or carrier cost with the estimated atmosphere's terms appended (its
+// coefficients per factors/dd_atmosphere_terms.h); without any, the cost as it is.
+ceres::ResidualBlockId addWithAtmosphere(ceres::Problem& problem, ceres::CostFunction* cost, ceres::LossFunction* loss,
+                                         std::vector<double*> blocks, const AtmosphereBlocks* atmosphere,
+                                         const gnss::DoubleDifferenceSet& set, std::size_t i, const SatelliteGeometry& s,
+                                         const SatelliteGeometry& r, double sigma) {
+  std::vector<double> coefficients;
+  if (atmosphere && set.observable != DdObservable::Doppler) {
+    const bool carrier = set.observable == DdObservable::Carrier;
+    double* ionoSat = atmosphere->ionosphere ? atmosphere->ionosphere(set.sats[i]) : nullptr;
+    double* ionoRef = atmosphere->ionosphere ? atmosphere->ionosphere(set.reference) : nullptr;
+    if (ionoSat && ionoRef) {
+      const double fSat = constants::kSpeedOfLight / set.wavelengthOf(set.sats[i]);
+      const double fRef = constants::kSpeedOfLight / set.referenceWavelength;
+      coefficients.push_back(factors::ionosphereCoefficient(fSat, carrier));
+      coefficients.push_back(-factors::ionosphereCoefficient(fRef, carrier));
+      blocks.push_back(ionoSat);
+      blocks.push_back(ionoRef);
+    }
+    if (atmosphere->wetZenith) {
+      coefficients.push_back(gnss::niellWetMapping(s.elevation, atmosphere->latitude) -
+                             gnss::niellWetMapping(r.elevation, atmosphere->latitude));
+      blocks.push_back(atmosphere->wetZenith);
+    }
+  }
+  if (!coefficients.empty()) cost = new factors::DdAtmosphereTerms(cost, coefficients, sigma);
+  return problem.AddResidualBlock(cost, loss, blocks);
+}
+
 }  // namespace
 
 std::vector<FactorRecord> addGnssEpochFactors(ceres::Problem& problem, const SessionEpoch& epoch, int k,
                                               const GnssStateBlocks& state, const GnssLosses& losses,
-                                              const ArcOfCarrier& arcOf, const AmbiguityBlock& ambiguity) {
+                                              const ArcOfCarrier& arcOf, const AmbiguityBlock& ambiguity,
+                                              const AtmosphereBlocks* atmosphere) {
   std::vector<FactorRecord> records;
   std::size_t count = 0;
   for (const auto& set : epoch.sets) count += set.size();
@@ -65,11 +98,13 @@ std::vector<FactorRecord> addGnssEpochFactors(ceres::Problem& problem, const Ses
         case DdObservable::Code: {
           record.kind = FactorKind::Code;
           const factors::DoubleDifferencedPseudorangeFactor f(sats, observed, baseTerm, sigma);
-          record.block =
-              state.attitude ? problem.AddResidualBlock(factors::LeverArmPseudorangeFactor::Create(f, state.leverArm), losses.code,
-                                                    state.position, state.attitude)
-                       : problem.AddResidualBlock(factors::DoubleDifferencedPseudorangeFactor::Create(sats, observed, baseTerm, sigma),
-                                                    losses.code, state.position);
+          auto add = [&](ceres::CostFunction* cost, std::vector<double*> blocks) {
+            return addWithAtmosphere(problem, cost, losses.code, std::move(blocks), atmosphere, set, i, geometry->second,
+                                     refGeometry->second, sigma);
+          };
+          record.block = state.attitude ? add(factors::LeverArmPseudorangeFactor::Create(f, state.leverArm), {state.position, state.attitude})
+                                        : add(factors::DoubleDifferencedPseudorangeFactor::Create(sats, observed, baseTerm, sigma),
+                                              {state.position});
           break;
         }
         case DdObservable::Doppler: {
@@ -90,13 +125,15 @@ std::vector<FactorRecord> addGnssEpochFactors(ceres::Problem& problem, const Ses
           // Each satellite's own wavelength (they differ only for GLONASS FDMA).
           const double lambdaSat = set.wavelengthOf(set.sats[i]), lambdaRef = set.wavelengthOf(set.reference);
           const factors::DoubleDifferencedCarrierFactor f(sats, observed, baseTerm, lambdaSat, lambdaRef, sigma);
+          auto add = [&](ceres::CostFunction* cost, std::vector<double*> blocks) {
+            return addWithAtmosphere(problem, cost, losses.carrier, std::move(blocks), atmosphere, set, i, geometry->second,
+                                     refGeometry->second, sigma);
+          };
           record.block =
-              state.attitude ? problem.AddResidualBlock(factors::LeverArmCarrierFactor::Create(f, state.leverArm), losses.carrier,
-                                                    state.position, state.attitude, ambiguity(record.arc),
-                                                    ambiguity(record.refArc))
-                       : problem.AddResidualBlock(
-                             factors::DoubleDifferencedCarrierFactor::Create(sats, observed, baseTerm, lambdaSat, lambdaRef, sigma),
-                             losses.carrier, state.position, ambiguity(record.arc), ambiguity(record.refArc));
+              state.attitude ? add(factors::LeverArmCarrierFactor::Create(f, state.leverArm),
+                                   {state.position, state.attitude, ambiguity(record.arc), ambiguity(record.refArc)})
+                             : add(factors::DoubleDifferencedCarrierFactor::Create(sats, observed, baseTerm, lambdaSat, lambdaRef, sigma),
+                                   {state.position, ambiguity(record.arc), ambiguity(record.refArc)});
           break;
         }
       }

@@ -10,6 +10,7 @@
 #include "factors/antenna_lever_arm.h"
 #include "factors/dd_ambiguity_hold_factor.h"
 #include "slipguard/core/error.h"
+#include "slipguard/core/frames.h"
 #include "slipguard/core/statistics.h"
 #include "settled_callback.h"
 
@@ -31,6 +32,7 @@ const char* toString(FactorKind kind) {
     case FactorKind::StatePrior: return "state_prior";
     case FactorKind::AmbiguityPrior: return "ambiguity_prior";
     case FactorKind::AmbiguityHold: return "hold";
+    case FactorKind::Atmosphere: return "atmosphere";
   }
   return "?";
 }
@@ -40,6 +42,7 @@ SessionProblem::SessionProblem(const Session& session, const SessionProblemOptio
     : session_(session),
       options_(options),
       arcs_(options.maxGapSeconds),
+      atmosphere_(options.atmosphere, session.epochs.size(), options.maxGapSeconds, ecefToGeodetic(session.basePosition).lat),
       losses_(options.codeHuberK, options.carrierCauchyC, options.dopplerHuberK) {
   ceres::Problem::Options po;
   po.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
@@ -59,7 +62,7 @@ SessionProblem::SessionProblem(const Session& session, const SessionProblemOptio
     for (const auto& set : epoch.sets) factorCount += set.size();
   factors_.reserve(factorCount);
   for (int k = 0; k < static_cast<int>(states_.size()); ++k) {
-    addEpochFactors(k);
+    addEpochFactors(k, warmStart);
     if (k > 0) hasImu() ? addImuFactors(k) : addMotionFactor(k);
   }
   if (hasImu()) {
@@ -106,7 +109,7 @@ void SessionProblem::initialiseStates(const SessionProblem* warmStart) {
   }
 }
 
-void SessionProblem::addEpochFactors(int k) {
+void SessionProblem::addEpochFactors(int k, const SessionProblem* warmStart) {
   const SessionEpoch& epoch = session_.epochs[static_cast<std::size_t>(k)];
   NavState& state = states_[static_cast<std::size_t>(k)];
   // Arcs first: every carrier single difference of the epoch, the references included.
@@ -120,8 +123,12 @@ void SessionProblem::addEpochFactors(int k) {
     blocks.leverArm = options_.imu->leverArm;
     blocks.bodyRate = bodyRate_[static_cast<std::size_t>(k)];
   }
+  AtmosphereBlocks atmosphere;
+  if (atmosphere_.any())
+    atmosphere = atmosphere_.addEpoch(*problem_, epoch, k, warmStart ? &warmStart->atmosphere_ : nullptr, factors_);
   std::vector<FactorRecord> records = addGnssEpochFactors(*problem_, epoch, k, blocks, losses_.losses(), arcOf,
-                                                          [this](int arc) { return ambiguity(arc); });
+                                                          [this](int arc) { return ambiguity(arc); },
+                                                          atmosphere_.any() ? &atmosphere : nullptr);
   factors_.insert(factors_.end(), std::make_move_iterator(records.begin()), std::make_move_iterator(records.end()));
 }
 

@@ -99,6 +99,25 @@ void writeStatesCsv(std::ostream& out, const SmootherResult& result) {
   }
 }
 
+void writeAtmosphereCsv(std::ostream& out, const SessionProblem& problem) {
+  // One row per epoch and state: the SD slant ionosphere of a satellite (m of L1 group delay,
+  // rover - base) or, with sat "ZWD", the relative zenith wet delay (m, rover - base).
+  out << "gpst,sat,value_m\n";
+  const AtmosphereStates& a = problem.atmosphere();
+  char buf[32];
+  for (std::size_t k = 0; k < problem.states().size(); ++k) {
+    const std::string t = problem.states()[k].time.toString();
+    for (const auto& [sat, value] : a.ionosphereAt(static_cast<int>(k))) {
+      std::snprintf(buf, sizeof buf, "%.4f", value);
+      out << t << ',' << sat.toString() << ',' << buf << '\n';
+    }
+    if (const double* z = a.wetZenith(static_cast<int>(k))) {
+      std::snprintf(buf, sizeof buf, "%.4f", *z);
+      out << t << ",ZWD," << buf << '\n';
+    }
+  }
+}
+
 void writeResidualsCsv(std::ostream& out, const SessionProblem& problem) {
   out << "gpst,factor,sat,ref_sat,signal,residual,sigma,normalized,robust_weight,arc\n";
   std::vector<std::string> times;  // formatted once per epoch, not once per factor
@@ -108,7 +127,7 @@ void writeResidualsCsv(std::ostream& out, const SessionProblem& problem) {
     const FactorResidual r = problem.evaluate(f);
     const bool pair = f.kind == FactorKind::Code || f.kind == FactorKind::Carrier || f.kind == FactorKind::Doppler ||
                       f.kind == FactorKind::AmbiguityHold;
-    const bool single = f.kind == FactorKind::AmbiguityPrior;
+    const bool single = f.kind == FactorKind::AmbiguityPrior || (f.kind == FactorKind::Atmosphere && f.sat.prn != 0);
     out << times[static_cast<std::size_t>(f.epoch)] << ',' << toString(f.kind) << ','
         << (pair || single ? f.sat.toString() : "") << ',' << (pair ? f.ref.toString() : "") << ',' << f.signal;
     numbers.clear();
@@ -290,6 +309,17 @@ io::JsonObject solveSummary(const Session& session, const SessionProblem& proble
                              .add("blocks_failed", result.holds.blocksFailing)
                              .add("released", result.holds.released)
                              .add("cost_rise", result.holds.costRise))
+      .add("atmosphere", io::JsonObject()
+                             .add("ionosphere", result.atmosphere.ionosphereUsed)
+                             .add("troposphere", result.atmosphere.troposphereUsed)
+                             .add("ionosphere_asked", config.ionosphere)
+                             .add("troposphere_asked", config.troposphere)
+                             .add("baseline_km", result.atmosphere.baselineKm)
+                             .add("height_difference_m", result.atmosphere.heightDifferenceM)
+                             .add("ionosphere_sigma_m", result.atmosphere.ionosphereSigma)
+                             .add("ionosphere_walk_m_per_sqrt_s", result.atmosphere.ionosphereWalk)
+                             .add("wet_zenith_sigma_m", result.atmosphere.wetZenithSigma)
+                             .add("wet_zenith_walk_m_per_sqrt_s", result.atmosphere.wetZenithWalk))
       .add("solver", stages)
       .add("timings", timing)
       .add("warnings", warningCounts);
@@ -338,6 +368,11 @@ void writeSolveOutputs(const SessionProblem& problem, const SmootherResult& resu
   writeSlipsCsv(slips.stream(), result.slips);
   summary.stream() << solveSummary(problem.session(), problem, result, config, timings, warnings).str() << "\n";
   for (io::AtomicFile* file : {&pos, &states, &residuals, &ambiguities, &slips, &summary}) file->commit();
+  if (problem.atmosphere().any()) {
+    io::AtomicFile atmosphere((dir / "atmosphere.csv").string());
+    writeAtmosphereCsv(atmosphere.stream(), problem);
+    atmosphere.commit();
+  }
 }
 
 }  // namespace slipguard::graph

@@ -64,6 +64,7 @@ std::vector<double*> timeOrder(SessionProblem& problem, const std::map<int, int>
     take(s.position);
     take(s.velocity);
     if (problem.hasImu()) take(s.attitude), take(s.bias);
+    for (double* b : problem.atmosphere().blocks(static_cast<int>(k))) take(b);
     for (double* arc : arcsDue[k]) take(arc);
   }
   return order;

@@ -71,7 +71,8 @@ SolveConfig readSolveConfig(const std::string& path) {
       "window_s", "systems", "frequencies", "elevation_mask_deg", "output_dir", "code_sigma_m", "carrier_sigma_m",
       "doppler_sigma_mps", "motion_q_horizontal", "motion_q_vertical", "max_gap_s", "ratio_threshold",
       "min_success_rate", "min_fixed_ambiguities", "min_fixed_per_epoch", "max_fixed_sigma_m", "max_iterations",
-      "max_imu_bridge_s", "slip_repair", "slip_false_alarm", "max_slip_repair_gap_s"};
+      "max_imu_bridge_s", "slip_repair", "slip_false_alarm", "max_slip_repair_gap_s",
+      "ionosphere", "troposphere"};
   for (const auto& kv : root) {
     const std::string key = kv.first.as<std::string>();
     if (!known.count(key)) throw Error("unknown key '" + key + "'", path, lineOf(kv.first));
@@ -143,6 +144,16 @@ SolveConfig readSolveConfig(const std::string& path) {
       throw Error("'mode': expected batch or window, got '" + c.mode + "'", path, lineOf(root["mode"]));
   }
   c.windowSeconds = positive(root, "window_s", path, c.windowSeconds);
+  if (root["ionosphere"]) {
+    c.ionosphere = yamlString(root, "ionosphere", path);
+    if (c.ionosphere != "auto" && c.ionosphere != "off" && c.ionosphere != "weighted" && c.ionosphere != "float")
+      throw Error("'ionosphere': expected auto, off, weighted or float, got '" + c.ionosphere + "'", path, lineOf(root["ionosphere"]));
+  }
+  if (root["troposphere"]) {
+    c.troposphere = yamlString(root, "troposphere", path);
+    if (c.troposphere != "auto" && c.troposphere != "model" && c.troposphere != "estimate")
+      throw Error("'troposphere': expected auto, model or estimate, got '" + c.troposphere + "'", path, lineOf(root["troposphere"]));
+  }
   if (root["systems"]) {
     const YAML::Node s = root["systems"];
     if (!s.IsSequence() || s.size() == 0) throw Error("'systems': expected a list such as [G, E, C, J]", path, lineOf(s));

@@ -41,6 +41,22 @@ TEST(SolveConfig, DefaultsAndRelativePaths) {
   EXPECT_EQ(std::filesystem::path(c.outputDir), std::filesystem::path(dir) / "out");
 }
 
+// ionosphere / troposphere (graph/atmosphere_model.h): auto by default, the listed words, and a
+// wrong word named with its line.
+TEST(SolveConfig, AtmosphereKeys) {
+  const std::string base = "rover: rover.obs\nbase: base.obs\nnav: brdc.nav\nbase_position: header\n";
+  const SolveConfig defaults = readSolveConfig(setup(base) + "/solve.yaml");
+  EXPECT_EQ(defaults.ionosphere, "auto");
+  EXPECT_EQ(defaults.troposphere, "auto");
+  const SolveConfig c = readSolveConfig(setup(base + "ionosphere: float\ntroposphere: estimate\n") + "/solve.yaml");
+  EXPECT_EQ(c.ionosphere, "float");
+  EXPECT_EQ(c.troposphere, "estimate");
+  const std::string iono = errorOf(base + "ionosphere: maybe\n");
+  EXPECT_NE(iono.find("'ionosphere': expected auto, off, weighted or float, got 'maybe'"), std::string::npos) << iono;
+  EXPECT_NE(iono.find("solve.yaml:5"), std::string::npos) << iono;
+  EXPECT_NE(errorOf(base + "troposphere: saas\n").find("'troposphere': expected auto, model or estimate"), std::string::npos);
+}
+
 // The base position is explicit: coordinates, or `base_position: header` for the base file's
 // APPROX POSITION XYZ; nothing given is an error that says what to write.
 TEST(SolveConfig, BasePositionMustBeGiven) {

@@ -70,10 +70,15 @@ struct SmootherResult {
   bool imu = false;         // the states carry attitude and biases
   SlipStageResult slips;
   HoldCheckResult holds;
+  AtmosphereModel atmosphere;  // what was estimated
 };
 
 struct SmootherOptions {
   SessionProblemOptions problem;
+  // The atmosphere to estimate; runBatchSmoother chooses problem.atmosphere from these and the
+  // session's baseline (graph/atmosphere_model.h).
+  IonosphereMode ionosphere = IonosphereMode::Off;
+  TroposphereMode troposphere = TroposphereMode::Model;
   SlipStageOptions slips;
   gnss::AmbiguityResolutionOptions resolution;
   int minFixedPerEpoch = 4;

@@ -33,7 +33,8 @@ struct NavState {
   double bias[6] = {0, 0, 0, 0, 0, 0};
 };
 
-enum class FactorKind { Code, Carrier, Doppler, Motion, Imu, BiasWalk, AttitudeWalk, StatePrior, AmbiguityPrior, AmbiguityHold };
+enum class FactorKind { Code, Carrier, Doppler, Motion, Imu, BiasWalk, AttitudeWalk, StatePrior, AmbiguityPrior, AmbiguityHold,
+                        Atmosphere };
 const char* toString(FactorKind kind);
 
 struct FactorRecord {
@@ -93,15 +94,27 @@ class GnssRobustLosses {
   bool robust_ = false;
 };
 
+/// Estimated atmosphere states of one epoch the DD code and carrier factors carry
+/// (factors/dd_atmosphere_terms.h): each satellite's single-differenced slant ionosphere (m at
+/// f_L1; null function or null block: not estimated) and the relative zenith wet delay
+/// (rover - base, m; null: not estimated), mapped by Niell's wet function at `latitude` (rad).
+struct AtmosphereBlocks {
+  std::function<double*(const gnss::SatId&)> ionosphere;
+  double* wetZenith = nullptr;
+  double latitude = 0.0;
+};
+
 /// The arc (and its parameter block) of a satellite's carrier of the epoch, by (sat, rover code).
 using ArcOfCarrier = std::map<std::pair<gnss::SatId, std::string>, int>;
 using AmbiguityBlock = std::function<double*(int arc)>;
 
 /// Adds the DD code, carrier and Doppler factors of `epoch` (state index k) to `problem` and
-/// returns their records (carrier factors name their arcs).
+/// returns their records (carrier factors name their arcs). `atmosphere` (optional): the
+/// estimated atmosphere the code and carrier factors carry.
 std::vector<FactorRecord> addGnssEpochFactors(ceres::Problem& problem, const SessionEpoch& epoch, int k,
                                               const GnssStateBlocks& state, const GnssLosses& losses,
-                                              const ArcOfCarrier& arcOf, const AmbiguityBlock& ambiguity);
+                                              const ArcOfCarrier& arcOf, const AmbiguityBlock& ambiguity,
+                                              const AtmosphereBlocks* atmosphere = nullptr);
 
 /// The IMU's preintegration from state a's time to b's at the linearisation bias `bias`.
 std::shared_ptr<ins::ImuPreintegration> preintegrateBetween(const ImuSession& imu, const NavState& a, const NavState& b,

@@ -8,7 +8,8 @@
 // needs no receiver clock (P contains it), in the ECEF frame of that instant; the factors add
 // the Sagnac term for the rover, this file for the base. The DD troposphere is the difference
 // of Saastamoinen at both receivers (rover at its SPP position: a metre off changes it < 1 mm).
-// Ionosphere is not modelled: it cancels over short baselines (say so for long ones).
+// No ionosphere model here: it cancels over short baselines; beyond, the batch estimates it
+// (and a residual wet delay) as states of its own (graph/atmosphere_model.h).
 // Pre-screens, in this order: where a satellite has two bands, a jump of its single-differenced
 // geometry-free (gnss/geometry_free_screen.h) or Melbourne-Wubbena combination (gnss/
 // melbourne_wubbena_screen.h; needs both codes) flags both bands; where both receivers give the

@@ -16,6 +16,8 @@
 // epoch-level decisions. The problem stays banded in time: every factor touches the states of
 // one or two consecutive epochs and the arcs observed there.
 #include "slipguard/graph/ambiguity_arc.h"
+#include "slipguard/graph/atmosphere_model.h"
+#include "slipguard/graph/atmosphere_states.h"
 #include "slipguard/graph/epoch_factors.h"
 #include "slipguard/graph/imu_alignment.h"
 #include "slipguard/graph/imu_session.h"
@@ -51,6 +53,8 @@ struct SessionProblemOptions {
   double repreintegrateAccelBias = 0.02; // m/s^2
   // A solve stops at a step that changes the cost by at most this (src/graph/settled_callback.h).
   double settledCostChange = 0.005;
+  // The estimated atmosphere (graph/atmosphere_model.h; default: none).
+  AtmosphereModel atmosphere;
 };
 
 class SessionProblem {
@@ -97,12 +101,14 @@ class SessionProblem {
   const AmbiguityArcs& arcs() const { return arcs_; }
   const std::vector<FactorRecord>& factors() const { return factors_; }
   double* ambiguity(int arc) { return &arcs_[arc].value; }
+  AtmosphereStates& atmosphere() { return atmosphere_; }
+  const AtmosphereStates& atmosphere() const { return atmosphere_; }
   bool robust() const { return losses_.robust(); }
 
  private:
   void initialiseStates(const SessionProblem* warmStart);
   void warmStartArcs(const SessionProblem& from);
-  void addEpochFactors(int k);
+  void addEpochFactors(int k, const SessionProblem* warmStart);
   void addMotionFactor(int k);
   void addImuFactors(int k);
   void addInitialStatePriors();
@@ -113,6 +119,7 @@ class SessionProblem {
   SessionProblemOptions options_;
   std::vector<NavState> states_;
   AmbiguityArcs arcs_;
+  AtmosphereStates atmosphere_;
   ceres::EigenQuaternionManifold quaternionManifold_;  // for every attitude block; outlives the problem
   // Loss wrappers outlive the problem (declared before it): the problem does not own them.
   GnssRobustLosses losses_;

@@ -32,6 +32,8 @@ io::PosRecord posRecordOf(const EpochSolution& e);
 void writeSolutionPos(std::ostream& out, const SmootherResult& result, const io::SolveConfig& config);
 void writeStatesCsv(std::ostream& out, const SmootherResult& result);
 void writeResidualsCsv(std::ostream& out, const SessionProblem& problem);
+/// atmosphere.csv (written when the batch estimated any): gpst,sat,value_m per epoch and state.
+void writeAtmosphereCsv(std::ostream& out, const SessionProblem& problem);
 void writeSlipsCsv(std::ostream& out, const SlipStageResult& slips);
 void writeAmbiguitiesCsv(std::ostream& out, const SessionProblem& problem, const AmbiguityFixing& fixing);
 /// Every input file, in the .pos header's order: the rover's pieces, the base's, the nav files.

@@ -63,6 +63,9 @@ struct SolveConfig {
   bool slipRepair = true;           // false: LLI, pre-screen flags and gaps only start new arcs
   double slipFalseAlarm = 1e-6;     // per tested epoch of the residual step test
   double maxSlipRepairGapSeconds = 60.0;  // re-acquisitions after longer outages are not repaired
+  // Atmosphere (graph/atmosphere_model.h; batch mode; the window models neither).
+  std::string ionosphere = "auto";   // auto | off | weighted | float
+  std::string troposphere = "auto";  // auto | model | estimate
 };
 
 /// Reads and checks a solve configuration; throws slipguard::Error naming the file, the line

@@ -1,0 +1,117 @@
+// Long baselines (issue 24): drives 10, 20 and 40 km from the base (data/sim_long_*km.yaml: G+E+C
+// dual frequency, 1 Hz, a baseline-dependent ionosphere and a residual zenith wet delay at each
+// receiver), cut to their first 6 minutes for the test's time (the 15-minute runs are
+// tools/bench/long_baselines.sh, the README's table). With `ionosphere: auto` and
+// `troposphere: auto` the batch estimates both (summary.json says so), fixes every epoch with
+// every fixed DD the simulator's integer, at millimetres; the short-baseline model (off / model)
+// on the same files fixes nothing at 20 and 40 km and fixes 10 km decimetres off in height;
+// RTKLIB combined fixes nothing at 20 km with or without est-stec.
+#include "rtklib_reference.h"
+#include "solve_test_support.h"
+
+#include "slipguard/core/constants.h"
+#include "slipguard/core/frames.h"
+#include "slipguard/io/ambiguity_scoring.h"
+#include "slipguard/io/truth_file.h"
+#include "slipguard/sim/scenario.h"
+#include "slipguard/sim/simulator.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <iostream>
+#include <map>
+
+namespace slipguard::test {
+namespace {
+
+struct LongRun {
+  io::AccuracyScore score;
+  io::AmbiguityScore dd;
+  std::string summary;
+  std::string outputDir;
+};
+
+std::string simulateLong(int km) {
+  const std::string sim = testSubfolder("sim_" + std::to_string(km) + "km");
+  const std::string path = std::string(SLIPGUARD_SOURCE_DIR) + "/data/sim_long_" + std::to_string(km) + "km.yaml";
+  std::string scenario = readFile(path);
+  scenario.replace(scenario.find("duration_s: 900"), 15, "duration_s: 360");
+  sim::runSimulation(sim::parseScenario(scenario, path), sim);
+  return sim;
+}
+
+LongRun solveLong(const std::string& sim, const std::string& extra, const std::string& name) {
+  const io::SolveConfig config = solveYaml("rover: " + sim + "/rover.obs\nbase: " + sim + "/base.obs\nnav: [" + sim +
+                                               "/brdc.nav]\nbase_position: header\nsystems: [G, E, C]\n" + extra,
+                                           name);
+  LongRun r;
+  r.score = scoreAgainstTruth(solutionOf(config), io::readTruthCsv(sim + "/truth.csv"));
+  const io::AmbiguityTruthTable integers(io::readAmbiguitiesTruthCsv(sim + "/ambiguities_truth.csv"));
+  const auto rows = io::readAmbiguitiesCsv(config.outputDir + "/ambiguities.csv");
+  r.dd = io::scoreFixedDds(
+      rows, io::simulatedDdTruth(integers, io::commonShifts(io::readSlipsCsv(config.outputDir + "/slips.csv"), integers, rows)));
+  r.summary = summaryOf(config);
+  r.outputDir = config.outputDir;
+  printScore(name, r.score);
+  std::cout << "  fixed DDs " << r.dd.fixedDd << ", right " << r.dd.right << ", wrong " << r.dd.wrong << "\n";
+  return r;
+}
+
+TEST(SolveLongBaseline, EstimatedAtmosphereFixesTenTwentyFortyKm) {
+  // Measured (6 min): every epoch fixed at 10, 20 and 40 km, 32 / 32 / 26 DDs all right;
+  // horizontal RMS 1.4 / 1.6 / 1.9 mm, vertical 4.1 / 7.1 / 5.9 mm.
+  const std::map<int, std::size_t> dds{{10, 32}, {20, 32}, {40, 26}};
+  for (const int km : {10, 20, 40}) {
+    const std::string sim = simulateLong(km);
+    const LongRun r = solveLong(sim, "", std::to_string(km) + "km_auto");
+    EXPECT_NE(r.summary.find("\"ionosphere\": \"weighted\""), std::string::npos) << km;
+    EXPECT_NE(r.summary.find("\"troposphere\": \"estimate\""), std::string::npos) << km;
+    EXPECT_NEAR(summaryNumber(r.summary, "baseline_km"), km, 0.5);
+    // atmosphere.csv: per epoch the satellites' ionosphere and the wet delay (one ZWD row each).
+    const std::string atmosphere = readFile(r.outputDir + "/atmosphere.csv");
+    std::size_t zwd = 0;
+    for (auto at = atmosphere.find(",ZWD,"); at != std::string::npos; at = atmosphere.find(",ZWD,", at + 1)) ++zwd;
+    EXPECT_EQ(zwd, r.score.epochs) << km;
+    EXPECT_GT(std::count(atmosphere.begin(), atmosphere.end(), '\n'), static_cast<long>(8 * r.score.epochs)) << km;
+    EXPECT_DOUBLE_EQ(r.score.fixRate, 1.0) << km;
+    EXPECT_EQ(r.score.wrongFixRate, 0.0) << km;
+    EXPECT_EQ(r.dd.fixedDd, dds.at(km)) << km;
+    EXPECT_EQ(r.dd.wrong, 0u) << km;
+    EXPECT_EQ(r.dd.unknown, 0u) << km;
+    EXPECT_LT(r.score.horizontalRms, 0.0025) << km;
+    EXPECT_LT(r.score.verticalRms, 0.009) << km;
+  }
+}
+
+// Today's model on the same files (no ionosphere, Saastamoinen only): measured at 10 km every
+// epoch fixed with 21 of 32 DDs (all right) but horizontal / vertical RMS 18 / 32 mm (the
+// ionosphere left in the carrier), nothing fixed at 20 km. RTKLIB combined at 20 km: 0 % fixed
+// with the broadcast ionosphere and with est-stec.
+TEST(SolveLongBaseline, TheShortBaselineModelAndRtklibDoNot) {
+  const std::string sim10 = simulateLong(10), sim20 = simulateLong(20);
+  const LongRun ten = solveLong(sim10, "ionosphere: off\ntroposphere: model\n", "10km_off");
+  EXPECT_NE(ten.summary.find("\"ionosphere\": \"off\""), std::string::npos);
+  EXPECT_FALSE(std::filesystem::exists(ten.outputDir + "/atmosphere.csv"));
+  EXPECT_LT(ten.dd.fixedDd, 25u);
+  EXPECT_EQ(ten.dd.wrong, 0u);
+  EXPECT_GT(ten.score.horizontalRms, 0.012);
+  EXPECT_GT(ten.score.verticalRms, 0.02);
+  const LongRun twenty = solveLong(sim20, "ionosphere: off\ntroposphere: model\n", "20km_off");
+  EXPECT_EQ(twenty.score.fixRate, 0.0);
+  // The scenarios' base_llh_deg.
+  const Eigen::Vector3d base = geodeticToEcef({35.1548 * constants::kPi / 180.0, 136.9661 * constants::kPi / 180.0, 60.0});
+  const auto truth = io::readTruthCsv(sim20 + "/truth.csv");
+  for (const std::string ionoopt : {"brdc", "est-stec"}) {
+    const auto rtklib = scoreAgainstTruth(runRtklib(twenty.outputDir, "combined", 1 + 8 + 32, 2, base, sim20 + "/rover.obs",
+                                                    sim20 + "/base.obs", sim20 + "/brdc.nav", 15, ionoopt),
+                                          truth);
+    printScore("RTKLIB combined, 20 km, " + ionoopt, rtklib);
+    EXPECT_GT(rtklib.epochs, 350u);
+    EXPECT_LT(rtklib.fixRate, 0.05) << ionoopt;
+  }
+}
+
+}  // namespace
+}  // namespace slipguard::test
