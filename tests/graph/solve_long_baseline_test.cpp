@@ -33,10 +33,11 @@ struct LongRun {
   std::string outputDir;
 };
 
-std::string simulateLong(int km) {
+// The first 6 minutes of data/sim_long_<km>km.yaml, with `extra` appended to the scenario.
+std::string simulateLong(int km, const std::string& extra = "") {
   const std::string sim = testSubfolder("sim_" + std::to_string(km) + "km");
   const std::string path = std::string(SLIPGUARD_SOURCE_DIR) + "/data/sim_long_" + std::to_string(km) + "km.yaml";
-  std::string scenario = readFile(path);
+  std::string scenario = readFile(path) + extra;
   scenario.replace(scenario.find("duration_s: 900"), 15, "duration_s: 360");
   sim::runSimulation(sim::parseScenario(scenario, path), sim);
   return sim;
@@ -111,6 +112,34 @@ TEST(SolveLongBaseline, TheShortBaselineModelAndRtklibDoNot) {
     EXPECT_GT(rtklib.epochs, 350u);
     EXPECT_LT(rtklib.fixRate, 0.05) << ionoopt;
   }
+}
+
+// Slips and outages at 20 km: 20 random slip events (26 carrier jumps, 4 in 5 without LLI), trees
+// hiding the low southern sky for 30 s, an overpass and an 8 s tunnel. Measured: every epoch
+// fixed, 102 of 102 fixed DDs right, h RMS 1.6 mm; all 22 jumps on carriers the solve observed
+// (the other 4 below its 15 deg mask) detected and repaired exactly, as with the short-baseline
+// model (which fixes nothing here); 18 false alarms, all rejected.
+TEST(SolveLongBaseline, SlipsAndOutagesAtTwentyKm) {
+  const std::string sim = simulateLong(20, R"(outages:
+  - {start_s: 60, duration_s: 30, below_elevation_deg: 35, azimuth_deg: [90, 270], label: trees south}
+  - {start_s: 123, duration_s: 2, label: overpass}
+  - {start_s: 200, duration_s: 8, label: tunnel}
+slips:
+  random: {count: 20, start_s: 40, end_s: 350, max_cycles: 10, lli_probability: 0.2, both_bands_probability: 0.3}
+)");
+  const LongRun r = solveLong(sim, "", "20km_slips");
+  io::SolveConfig config;
+  config.outputDir = r.outputDir;
+  const io::SlipScore slips = slipScoreOf(config, sim + "/slips_truth.csv");
+  std::cout << "  slips " << describe(slips) << "\n";
+  EXPECT_DOUBLE_EQ(r.score.fixRate, 1.0);
+  EXPECT_EQ(r.score.wrongFixRate, 0.0);
+  EXPECT_GE(r.dd.fixedDd, 95u);
+  EXPECT_EQ(r.dd.wrong, 0u);
+  EXPECT_LT(r.score.horizontalRms, 0.0025);
+  EXPECT_EQ(slips.injected, 22u);
+  EXPECT_EQ(slips.repairedExact, 22u);
+  EXPECT_EQ(slips.falseNewArcs + slips.falseRepairs, 0u);
 }
 
 }  // namespace
