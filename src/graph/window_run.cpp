@@ -118,6 +118,11 @@ SolveRunReport runWindowSolve(const io::SolveConfig& config, WarningLog& warning
   if (imu) options.smoother.problem.imu = &imu->session();
   options.windowSeconds = config.windowSeconds;
   options.slipRepair = config.slipRepair;
+  // The window estimates no atmosphere (graph/atmosphere_model.h is the batch's): say so where asked.
+  if (config.ionosphere == "weighted" || config.ionosphere == "float" || config.troposphere == "estimate")
+    warnings.warn("atmosphere", "mode window estimates neither ionosphere nor troposphere: 'ionosphere: " + config.ionosphere +
+                                    "', 'troposphere: " + config.troposphere + "' ignored (the batch estimates them)",
+                  config.path);
   std::unique_ptr<WindowSmoother> smoother;
   if (!imu) smoother = std::make_unique<WindowSmoother>(reader.session(), options);
 

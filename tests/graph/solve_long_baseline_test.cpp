@@ -142,5 +142,15 @@ slips:
   EXPECT_EQ(slips.falseNewArcs + slips.falseRepairs, 0u);
 }
 
+// The window estimates no atmosphere: asked for, it says so (a counted warning) and solves as
+// before (measured at 10 km: 98.3 % fixed with 14 DDs, all right, but h / v RMS 39 / 63 mm).
+TEST(SolveLongBaseline, WindowModeWarnsThatItEstimatesNoAtmosphere) {
+  const std::string sim = simulateLong(10);
+  const LongRun r = solveLong(sim, "mode: window\nionosphere: weighted\n", "10km_window");
+  const std::string warnings = r.summary.substr(r.summary.find("\"warnings\""));
+  EXPECT_EQ(summaryNumber(warnings, "atmosphere"), 1.0) << warnings;
+  EXPECT_GT(r.score.epochs, 350u);
+}
+
 }  // namespace
 }  // namespace slipguard::test
