@@ -7,7 +7,9 @@
   3. the slip decisions of slips.csv over time, one row per satellite and signal: repaired
      (green, with the cycles), new arc (orange), rejected (grey), by detector's marker;
   4. every DD ambiguity's float value minus its fixed integer (or its nearest integer when it
-     stayed float), with its 1-sigma bar.
+     stayed float), with its 1-sigma bar;
+  5. where the batch estimated the atmosphere (atmosphere.csv): each satellite's single-differenced
+     slant ionosphere (m of L1 group delay) and the relative zenith wet delay, over time.
 Usage: plot_solution.py OUTDIR [--truth truth.csv | --truth-ecef X Y Z] [-o solution.png]"""
 import argparse
 import csv
@@ -76,7 +78,10 @@ def main():
     enu = (xyz - ref) @ R.T
     t0 = t[0]
 
-    fig, axes = plt.subplots(4, 1, figsize=(12, 16))
+    atmosphere_path = os.path.join(a.outdir, "atmosphere.csv")
+    atmosphere = read_csv(atmosphere_path) if os.path.exists(atmosphere_path) else []
+    panels = 5 if atmosphere else 4
+    fig, axes = plt.subplots(panels, 1, figsize=(12, 4 * panels))
     ax = axes[0]
     for i, name in enumerate("ENU"):
         ax.plot(t - t0, enu[:, i], lw=0.8, label=name)
@@ -164,6 +169,26 @@ def main():
     ax.set_title(f"{fixed.sum()} of {len(amb)} DD ambiguities fixed")
     ax.legend(fontsize=8)
     ax.grid(alpha=0.3)
+
+    if atmosphere:
+        ax = axes[4]
+        series = {}
+        for r in atmosphere:
+            series.setdefault(r["sat"], ([], []))
+            series[r["sat"]][0].append(float(r["gpst"]) - t0)
+            series[r["sat"]][1].append(float(r["value_m"]))
+        for key, (tt, v) in sorted(series.items()):
+            if key != "ZWD":
+                ax.plot(tt, v, lw=0.8, label=key)
+        if "ZWD" in series:
+            ax.plot(*series["ZWD"], lw=2.0, c="k", label="relative zenith wet delay")
+        ax.set_xlim(axes[0].get_xlim())
+        ax.set_xlabel("s since " + str(t0))
+        ax.set_ylabel("m")
+        ax.set_title("estimated atmosphere (atmosphere.csv): SD slant ionosphere per satellite (L1), "
+                     "relative zenith wet delay (rover - base)")
+        ax.legend(ncol=10, fontsize=6)
+        ax.grid(alpha=0.3)
     fig.tight_layout()
     out = a.output or os.path.join(a.outdir, "solution.png")
     fig.savefig(out, dpi=90)

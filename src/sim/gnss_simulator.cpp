@@ -91,6 +91,9 @@ GnssRunSummary GnssSimulator::run(const std::string& roverPath, const std::strin
   GnssRunSummary summary;
   slips_.clear();
   ambiguities_.clear();
+  wetDelays_.clear();
+  ionosphereTruth_.clear();
+  const bool wetDelay = g.tropo_residual_m > 0.0 || g.tropo_wet_sigma_m > 0.0 || g.tropo_wet_walk_m_per_sqrt_h > 0.0;
 
   const auto periodUs = static_cast<std::int64_t>(std::llround(1e6 / g.rate_hz));
   const auto endUs = static_cast<std::int64_t>(std::llround(sc.duration_s * 1e6));
@@ -188,6 +191,7 @@ GnssRunSummary GnssSimulator::run(const std::string& roverPath, const std::strin
     const GpsTime tag = addMicroseconds(sc.start, us);
     const double tRel = static_cast<double>(us) * 1e-6;
     Eigen::Vector3d roverPosition = Eigen::Vector3d::Zero();
+    std::map<gnss::SatId, std::pair<double, double>> ionoAt;  // (rover, base) L1 delay of this epoch
 
     for (int r = 0; r < 2; ++r) {
       Receiver& rx = receivers[r];
@@ -340,6 +344,7 @@ GnssRunSummary GnssSimulator::run(const std::string& roverPath, const std::strin
                                       ? gnss::klobucharDelay(ionosphere_.gpsAlpha, ionosphere_.gpsBeta, tag, llh, geo.azel)
                                       : 0.0;
         const double ionoL1 = ionoL1Base * (1.0 + (rx.rover ? g.iono_residual_per_km * baselineKm * ionoGain[sat] : 0.0));
+        (rx.rover ? ionoAt[sat].first : ionoAt[sat].second) = ionoL1;
         const double tropo =
             gnss::saastamoinenDelay(llh, el) + ((rx.rover ? g.tropo_residual_m : 0.0) + rx.wetZenith) / sinEl;
         const double clockTerm = kSpeedOfLight * (clock - geo.state.clockBias);
@@ -393,6 +398,8 @@ GnssRunSummary GnssSimulator::run(const std::string& roverPath, const std::strin
       }
       (rx.rover ? roverWriter : baseWriter).write(epoch);
     }
+    if (wetDelay) wetDelays_.push_back({tag, g.tropo_residual_m + receivers[0].wetZenith, receivers[1].wetZenith});
+    for (const auto& [sat, iono] : ionoAt) ionosphereTruth_.push_back({tag, sat.toString(), iono.first, iono.second});
     ++summary.epochs;
   }
   if (progress) progress("gnss", epochCount, epochCount);

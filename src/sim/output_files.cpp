@@ -141,4 +141,28 @@ void writeAmbiguitiesTruth(const std::string& path, std::vector<AmbiguityTruthRe
   file.commit();
 }
 
+void writeWetDelayTruth(const std::string& path, const std::vector<WetDelayTruthRecord>& records) {
+  io::AtomicFile file(path);
+  std::ostream& out = file.stream();
+  out << "gpst,rover_zwd_m,base_zwd_m\n";
+  char buf[64];
+  for (const WetDelayTruthRecord& r : records) {
+    std::snprintf(buf, sizeof buf, ",%.5f,%.5f\n", r.rover, r.base);
+    out << r.time.toString(3) << buf;
+  }
+  file.commit();
+}
+
+void writeIonosphereTruth(const std::string& path, const std::vector<IonosphereTruthRecord>& records) {
+  io::AtomicFile file(path);
+  std::ostream& out = file.stream();
+  out << "gpst,sat,rover_l1_m,base_l1_m\n";
+  char buf[64];
+  for (const IonosphereTruthRecord& r : records) {
+    std::snprintf(buf, sizeof buf, ",%.5f,%.5f\n", r.rover, r.base);
+    out << r.time.toString(3) << ',' << r.sat << buf;
+  }
+  file.commit();
+}
+
 }  // namespace slipguard::sim

@@ -138,6 +138,12 @@ SimulationSummary simulateInto(const Scenario& scenario, const std::filesystem::
     summary.files.push_back("slips_truth.csv");
     writeAmbiguitiesTruth((dir / "ambiguities_truth.csv").string(), gnssSim.ambiguities());
     summary.files.push_back("ambiguities_truth.csv");
+    writeIonosphereTruth((dir / "ionosphere_truth.csv").string(), gnssSim.ionosphere());
+    summary.files.push_back("ionosphere_truth.csv");
+    if (!gnssSim.wetDelays().empty()) {
+      writeWetDelayTruth((dir / "wet_delay_truth.csv").string(), gnssSim.wetDelays());
+      summary.files.push_back("wet_delay_truth.csv");
+    }
     summary.gnssEpochs = g.epochs;
     summary.satellites = g.roverSatellites;
     summary.slipsInjected = g.injected;

@@ -12,6 +12,7 @@
 #include "slipguard/core/constants.h"
 #include "slipguard/core/frames.h"
 #include "slipguard/io/ambiguity_scoring.h"
+#include "slipguard/io/csv.h"
 #include "slipguard/io/truth_file.h"
 #include "slipguard/sim/scenario.h"
 #include "slipguard/sim/simulator.h"
@@ -19,9 +20,11 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <iostream>
 #include <map>
+#include <utility>
 
 namespace slipguard::test {
 namespace {
@@ -60,6 +63,60 @@ LongRun solveLong(const std::string& sim, const std::string& extra, const std::s
   return r;
 }
 
+// RMS of the estimated relative zenith wet delay (atmosphere.csv, sat ZWD) minus the
+// simulator's rover - base residual (wet_delay_truth.csv), over the epochs of both (m).
+double wetDelayErrorRms(const std::string& sim, const std::string& outputDir) {
+  std::map<std::string, double> truth;
+  io::CsvReader t(sim + "/wet_delay_truth.csv");
+  std::vector<std::string> f;
+  while (t.next(f)) truth[f[t.column("gpst")]] = t.number(f, t.column("rover_zwd_m")) - t.number(f, t.column("base_zwd_m"));
+  io::CsvReader a(outputDir + "/atmosphere.csv");
+  double sum = 0.0;
+  std::size_t n = 0;
+  while (a.next(f)) {
+    if (f[a.column("sat")] != "ZWD") continue;
+    // Both files write GPST as seconds with decimals; compare them at the truth's 3.
+    const std::string time = f[a.column("gpst")].substr(0, f[a.column("gpst")].find('.') + 4);
+    const auto it = truth.find(time);
+    if (it == truth.end()) continue;
+    sum += std::pow(a.number(f, a.column("value_m")) - it->second, 2);
+    ++n;
+  }
+  EXPECT_GT(n, 350u);
+  return n ? std::sqrt(sum / static_cast<double>(n)) : 1.0;
+}
+
+// The estimated SD ionosphere (atmosphere.csv) against the simulator's rover - base L1 delay
+// (ionosphere_truth.csv), each as its departure from the mean of its system's satellites at that
+// epoch (a common shift of one system's SD ionosphere is what no DD sees): the RMS of the
+// difference and of the truth (m).
+std::pair<double, double> ionosphereErrorRms(const std::string& sim, const std::string& outputDir) {
+  std::map<std::pair<std::string, std::string>, double> truth;  // (gpst, sat)
+  io::CsvReader t(sim + "/ionosphere_truth.csv");
+  std::vector<std::string> f;
+  while (t.next(f))
+    truth[{f[t.column("gpst")], f[t.column("sat")]}] = t.number(f, t.column("rover_l1_m")) - t.number(f, t.column("base_l1_m"));
+  std::map<std::pair<std::string, char>, std::vector<std::pair<double, double>>> groups;  // (gpst, system) -> (estimate, truth)
+  io::CsvReader a(outputDir + "/atmosphere.csv");
+  while (a.next(f)) {
+    const std::string sat = f[a.column("sat")], gpst = f[a.column("gpst")];
+    const std::string time = gpst.substr(0, gpst.find('.') + 4);
+    const auto it = truth.find({time, sat});
+    if (sat == "ZWD" || it == truth.end()) continue;
+    groups[{time, sat[0]}].emplace_back(a.number(f, a.column("value_m")), it->second);
+  }
+  double error = 0.0, size = 0.0;
+  std::size_t n = 0;
+  for (const auto& [key, v] : groups) {
+    if (v.size() < 2) continue;
+    double me = 0.0, mt = 0.0;
+    for (const auto& [e, tr] : v) me += e / v.size(), mt += tr / v.size();
+    for (const auto& [e, tr] : v) error += std::pow((e - me) - (tr - mt), 2), size += std::pow(tr - mt, 2), ++n;
+  }
+  EXPECT_GT(n, 5000u);
+  return {std::sqrt(error / std::max<std::size_t>(n, 1)), std::sqrt(size / std::max<std::size_t>(n, 1))};
+}
+
 TEST(SolveLongBaseline, EstimatedAtmosphereFixesTenTwentyFortyKm) {
   // Measured (6 min): every epoch fixed at 10, 20 and 40 km, 32 / 32 / 26 DDs all right;
   // horizontal RMS 1.4 / 1.6 / 1.9 mm, vertical 4.1 / 7.1 / 5.9 mm.
@@ -76,6 +133,17 @@ TEST(SolveLongBaseline, EstimatedAtmosphereFixesTenTwentyFortyKm) {
     for (auto at = atmosphere.find(",ZWD,"); at != std::string::npos; at = atmosphere.find(",ZWD,", at + 1)) ++zwd;
     EXPECT_EQ(zwd, r.score.epochs) << km;
     EXPECT_GT(std::count(atmosphere.begin(), atmosphere.end(), '\n'), static_cast<long>(8 * r.score.epochs)) << km;
+    // The relative wet delay against the simulator's (which maps 1/sin(el), not Niell's):
+    // measured RMS 1.6 / 2.5 / 2.1 mm while the truth is 2-6, -32..-23 and 9-14 mm.
+    const double wet = wetDelayErrorRms(sim, r.outputDir);
+    std::cout << "  relative zenith wet delay: RMS error " << wet * 1e3 << " mm\n";
+    EXPECT_LT(wet, 0.004) << km;
+    // The ionosphere: measured RMS error 0.44 / 0.61 / 0.62 mm of a truth of 19 / 35 / 53 mm RMS.
+    const auto [ionoError, ionoSize] = ionosphereErrorRms(sim, r.outputDir);
+    std::cout << "  SD ionosphere (about each system's mean): RMS error " << ionoError * 1e3 << " mm of "
+              << ionoSize * 1e3 << " mm\n";
+    EXPECT_LT(ionoError, 0.001) << km;
+    EXPECT_GT(ionoSize, 0.015) << km;
     EXPECT_DOUBLE_EQ(r.score.fixRate, 1.0) << km;
     EXPECT_EQ(r.score.wrongFixRate, 0.0) << km;
     EXPECT_EQ(r.dd.fixedDd, dds.at(km)) << km;

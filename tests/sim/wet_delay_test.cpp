@@ -2,11 +2,13 @@
 // tropo_wet_walk_m_per_sqrt_h): without the keys the simulation is the same to the byte (a random
 // stream of its own, no draws); with them code and carrier of both receivers move by the same
 // amount on every band (non-dispersive), and the smallest move of an epoch (the highest
-// satellite, mapping ~1) walks with the configured step.
+// satellite, mapping ~1) walks with the configured step and is the zenith value of
+// wet_delay_truth.csv times that mapping.
 #include "sim_test_scenarios.h"
 #include "test_support.h"
 
 #include "slipguard/gnss/rinex_obs_reader.h"
+#include "slipguard/io/csv.h"
 #include "slipguard/sim/scenario.h"
 #include "slipguard/sim/simulator.h"
 
@@ -14,7 +16,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <iostream>
+#include <map>
 
 namespace slipguard::sim {
 namespace {
@@ -71,6 +75,17 @@ TEST(WetDelay, BothReceiversMoveNonDispersivelyByAWalk) {
                 dir + "/wet");
   EXPECT_TRUE(body(dir + "/plain/rover.obs") == body(dir + "/zero/rover.obs"));
   EXPECT_TRUE(body(dir + "/plain/base.obs") == body(dir + "/zero/base.obs"));
+  EXPECT_FALSE(std::filesystem::exists(dir + "/zero/wet_delay_truth.csv"));
+  // wet_delay_truth.csv: each receiver's zenith value per epoch.
+  std::map<std::string, std::vector<double>> zenith;
+  {
+    io::CsvReader csv(dir + "/wet/wet_delay_truth.csv");
+    std::vector<std::string> f;
+    while (csv.next(f)) {
+      zenith["rover"].push_back(csv.number(f, csv.column("rover_zwd_m")));
+      zenith["base"].push_back(csv.number(f, csv.column("base_zwd_m")));
+    }
+  }
   for (const char* receiver : {"rover", "base"}) {
     const Moves m = movesBetween(dir + "/plain/" + receiver + ".obs", dir + "/wet/" + receiver + ".obs");
     ASSERT_GT(m.smallest.size(), 100u);
@@ -84,6 +99,15 @@ TEST(WetDelay, BothReceiversMoveNonDispersivelyByAWalk) {
     // becomes the highest: measured 12.3 (rover) / 12.0 mm (base).
     EXPECT_NEAR(step, 0.0121, 0.0015);
     EXPECT_GT(std::abs(m.smallest.front()), 1e-3);
+    // The highest GPS satellite's move is the zenith value times its mapping, 1 to 1/sin(55 deg),
+    // to the files' rounding.
+    ASSERT_EQ(zenith[receiver].size(), m.smallest.size());
+    for (std::size_t k = 0; k < m.smallest.size(); ++k) {
+      const double z = zenith[receiver][k], d = m.smallest[k];
+      EXPECT_GE(d * z, 0.0) << receiver << " epoch " << k;
+      EXPECT_GE(std::abs(d), std::abs(z) - 0.002) << receiver << " epoch " << k;
+      EXPECT_LE(std::abs(d), 1.221 * std::abs(z) + 0.002) << receiver << " epoch " << k;
+    }
   }
 }
 

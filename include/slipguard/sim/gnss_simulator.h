@@ -54,6 +54,10 @@ class GnssSimulator {
   const std::vector<SlipRecord>& slips() const { return slips_; }
   /// Every carrier's integer ambiguity (rover and base) from the epoch it holds, after run().
   const std::vector<AmbiguityTruthRecord>& ambiguities() const { return ambiguities_; }
+  /// Both receivers' residual zenith wet delay per epoch, after run() (empty: the scenario has none).
+  const std::vector<WetDelayTruthRecord>& wetDelays() const { return wetDelays_; }
+  /// Every satellite's L1 slant ionosphere at both receivers per epoch, after run().
+  const std::vector<IonosphereTruthRecord>& ionosphere() const { return ionosphereTruth_; }
 
  private:
   const Scenario& scenario_;
@@ -63,6 +67,8 @@ class GnssSimulator {
   std::vector<gnss::SatId> satellites_;
   std::vector<SlipRecord> slips_;
   std::vector<AmbiguityTruthRecord> ambiguities_;
+  std::vector<WetDelayTruthRecord> wetDelays_;
+  std::vector<IonosphereTruthRecord> ionosphereTruth_;
 };
 
 }  // namespace slipguard::sim

@@ -81,4 +81,23 @@ struct AmbiguityTruthRecord {
 /// satellite and signal.
 void writeAmbiguitiesTruth(const std::string& path, std::vector<AmbiguityTruthRecord> records);
 
+/// The residual zenith wet delay of both receivers at one epoch (m, what Saastamoinen leaves;
+/// the rover's includes gnss.tropo_residual_m).
+struct WetDelayTruthRecord {
+  GpsTime time;
+  double rover = 0.0, base = 0.0;
+};
+/// wet_delay_truth.csv (`gpst,rover_zwd_m,base_zwd_m`), one row per epoch.
+void writeWetDelayTruth(const std::string& path, const std::vector<WetDelayTruthRecord>& records);
+
+/// The slant ionospheric delay of one satellite at both receivers at one epoch (m of group delay
+/// at f_L1; 0 at a receiver that does not see it).
+struct IonosphereTruthRecord {
+  GpsTime time;
+  std::string sat;
+  double rover = 0.0, base = 0.0;
+};
+/// ionosphere_truth.csv (`gpst,sat,rover_l1_m,base_l1_m`), by epoch and satellite.
+void writeIonosphereTruth(const std::string& path, const std::vector<IonosphereTruthRecord>& records);
+
 }  // namespace slipguard::sim
