@@ -10,7 +10,9 @@
 # Run: slipguard simulate data/sim_drive.yaml -o out/sim
 # Writes into the -o folder: imu.csv (raw counts), cluster.yaml, calib_imuN.yaml, truth.csv
 # (antenna position/velocity, board attitude), imu_bias_truth.csv, scenario.yaml (this text), and
-# with GNSS on: rover.obs, base.obs, brdc.nav (RINEX 3.04) and slips_truth.csv.
+# with GNSS on: rover.obs, base.obs, brdc.nav (RINEX 3.04) and slips_truth.csv, ambiguities_truth.csv,
+# ionosphere_truth.csv (each satellite's L1 slant delay at both receivers) and, with a wet delay,
+# wet_delay_truth.csv.
 # imu_bias_truth.csv, "gpst,imu,bgx,bgy,bgz,bax,bay,baz": each IMU's true bias that is left in its
 # output after its calib_imuN.yaml is applied (what a user who calibrates with those files still
 # has): run-to-run change since the calibration + in-run instability/random walk + fault bias
