@@ -210,6 +210,26 @@ slips:
   EXPECT_EQ(slips.falseNewArcs + slips.falseRepairs, 0u);
 }
 
+// With the 4-IMU cluster at 40 km and an 8 s tunnel: fixed no less than GNSS-only, and the tunnel
+// bridged. Measured: both 100 % of 353 epochs fixed with 52 / 52 DDs right (h RMS 1.7 mm with the
+// cluster, 1.9 without); the cluster's 8 IMU-only epochs 14 mm RMS, 20 mm at worst.
+TEST(SolveLongBaseline, ClusterAtFortyKmFixesAsMuchAndBridgesTheTunnel) {
+  const std::string sim = simulateLong(40, "outages:\n  - {start_s: 200, duration_s: 8, label: tunnel}\n");
+  const LongRun gnss = solveLong(sim, "", "40km_gnss");
+  const LongRun cluster = solveLong(sim, "imu: " + sim + "/imu.csv\ncluster: " + sim + "/cluster.yaml\n", "40km_cluster");
+  EXPECT_NE(cluster.summary.find("\"ionosphere\": \"weighted\""), std::string::npos);
+  EXPECT_GE(cluster.score.fixRate, gnss.score.fixRate);
+  EXPECT_DOUBLE_EQ(gnss.score.fixRate, 1.0);
+  for (const LongRun* r : {&gnss, &cluster}) {
+    EXPECT_EQ(r->dd.wrong, 0u);
+    EXPECT_GE(r->dd.fixedDd, 50u);
+    EXPECT_LT(r->score.horizontalRms, 0.0025);
+  }
+  EXPECT_EQ(gnss.score.bridged, 0u);
+  EXPECT_EQ(cluster.score.bridged, 8u);
+  EXPECT_LT(cluster.score.bridgedHorizontalRms, 0.02);
+}
+
 // The window estimates no atmosphere: asked for, it says so (a counted warning) and solves as
 // before (measured at 10 km: 98.3 % fixed with 14 DDs, all right, but h / v RMS 39 / 63 mm).
 TEST(SolveLongBaseline, WindowModeWarnsThatItEstimatesNoAtmosphere) {
