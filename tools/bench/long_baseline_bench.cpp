@@ -4,7 +4,10 @@
 // rnx2rtkp combined with the broadcast ionosphere and with est-stec on the same files: fix rate
 // over all epochs and over those after the first 5 minutes, horizontal and vertical RMS of the
 // fixed epochs (of all where none is fixed), fixed DDs against the simulator's integers, wall
-// time (the solve in this process, rnx2rtkp as a child).
+// time (the solve in this process, rnx2rtkp as a child). Then variants: the 4-IMU cluster at
+// 40 km, L1 only at 10 km, three times the ionosphere with 3 cm wet delays, the first 60 / 120 s
+// alone, and the real 5.3 km sessions (sept_3034, cssrlib_078 in ../shared/data, where present)
+// with the ionosphere off, float and weighted.
 // Run: long_baseline_bench [OUT_DIR] (default /tmp/slipguard_long_baseline_bench).
 #include "bench_process.h"
 
@@ -22,6 +25,9 @@
 
 #include <cstdio>
 #include <fstream>
+#include <optional>
+#include <stdexcept>
+#include <utility>
 #include <string>
 #include <vector>
 
@@ -63,21 +69,27 @@ void print(const std::string& baseline, const Row& r) {
               anyFixed ? "" : " (float)", 100.0 * r.all.wrongFixRate, r.integers.c_str(), r.seconds);
 }
 
-Row solve(const std::string& sim, const std::string& out, const std::string& extra, const std::string& name,
-          const std::vector<io::TruthRecord>& truth) {
+// Solves `yaml` (written into out/solve.yaml, output in out/out) in this process, timed.
+io::SolveConfig solveTimed(const std::string& out, const std::string& yaml, Row& row) {
   fs::create_directories(out);
-  const std::string yaml = out + "/solve.yaml";
-  std::ofstream(yaml) << "rover: " << sim << "/rover.obs\nbase: " << sim << "/base.obs\nnav: [" << sim
-                      << "/brdc.nav]\nbase_position: header\nsystems: [G, E, C]\noutput_dir: " << out << "/out\n"
-                      << extra;
-  const io::SolveConfig config = io::readSolveConfig(yaml);
+  std::ofstream(out + "/solve.yaml") << yaml << "output_dir: " << out << "/out\n";
+  const io::SolveConfig config = io::readSolveConfig(out + "/solve.yaml");
   WarningLog warnings;
   warnings.setSink(nullptr);
-  Row row;
-  row.name = name;
   const auto start = bench::Clock::now();
   graph::runSolve(config, warnings);
   row.seconds = std::chrono::duration<double>(bench::Clock::now() - start).count();
+  return config;
+}
+
+Row solve(const std::string& sim, const std::string& out, const std::string& extra, const std::string& name,
+          const std::vector<io::TruthRecord>& truth) {
+  Row row;
+  row.name = name;
+  const io::SolveConfig config = solveTimed(out,
+                                            "rover: " + sim + "/rover.obs\nbase: " + sim + "/base.obs\nnav: [" + sim +
+                                                "/brdc.nav]\nbase_position: header\nsystems: [G, E, C]\n" + extra,
+                                            row);
   score(io::readPosFile(config.outputDir + "/solution.pos"), truth, row);
   const io::AmbiguityTruthTable integers(io::readAmbiguitiesTruthCsv(sim + "/ambiguities_truth.csv"));
   const auto rows = io::readAmbiguitiesCsv(config.outputDir + "/ambiguities.csv");
@@ -107,6 +119,48 @@ Row rtklib(const std::string& sim, const std::string& out, const std::string& io
   return row;
 }
 
+// data/sim_long_<km>km.yaml with `edits` (text -> replacement) applied, simulated into dir.
+std::string simulateVariant(const std::string& dir, int km, const std::vector<std::pair<std::string, std::string>>& edits) {
+  const std::string path = std::string(SLIPGUARD_SOURCE_DIR) + "/data/sim_long_" + std::to_string(km) + "km.yaml";
+  std::string text = bench::readText(path);
+  for (const auto& [from, to] : edits) {
+    const auto at = text.find(from);
+    if (at == std::string::npos) throw std::runtime_error("long_baseline_bench: '" + from + "' not in " + path);
+    text.replace(at, from.size(), to);
+  }
+  sim::runSimulation(sim::parseScenario(text, path), dir);
+  return dir;
+}
+
+// A real session: fix rate, and the errors against `point` where given.
+void realSession(const std::string& name, const std::string& out, const std::string& yaml,
+                 const std::optional<Eigen::Vector3d>& point) {
+  Row row;
+  row.name = name;
+  const io::SolveConfig config = solveTimed(out, yaml, row);
+  const auto pos = io::readPosFile(config.outputDir + "/solution.pos");
+  std::vector<io::SolutionPoint> all, fixed;
+  for (const auto& r : pos) {
+    all.push_back({r.time, r.ecef, r.quality});
+    if (r.quality == 1) fixed.push_back(all.back());
+  }
+  auto at = [&](const GpsTime&) { return point; };
+  row.all = io::scoreAccuracy(all, at);
+  row.late = row.all;
+  row.fixed = io::scoreAccuracy(fixed, at);
+  if (!point) {
+    std::size_t n = 0;
+    for (const auto& r : pos) n += r.quality == 1;
+    std::printf("| %s | %.1f %% of %zu epochs fixed (no truth) | %.2f s |\n", name.c_str(),
+                pos.empty() ? 0.0 : 100.0 * static_cast<double>(n) / static_cast<double>(pos.size()), pos.size(), row.seconds);
+    return;
+  }
+  const io::AccuracyScore& s = row.all.fixRate > 0 ? row.fixed : row.all;
+  std::printf("| %s | %.1f %% of %zu epochs fixed, h / v RMS %.2f / %.2f cm%s | %.2f s |\n", name.c_str(),
+              100.0 * row.all.fixRate, row.all.epochs, 100.0 * s.horizontalRms, 100.0 * s.verticalRms,
+              row.all.fixRate > 0 ? "" : " (float)", row.seconds);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -123,6 +177,55 @@ int main(int argc, char** argv) {
     print(name, solve(sim, dir + "/iono_only", "troposphere: model\n", "slipguard, ionosphere only", truth));
     print(name, solve(sim, dir + "/off", "ionosphere: off\ntroposphere: model\n", "slipguard, off / model (before)", truth));
     for (const char* ionoopt : {"brdc", "est-stec"}) print(name, rtklib(sim, dir, ionoopt, base, truth));
+  }
+
+  std::printf("\nVariants (15 min unless said; auto unless said)\n\n");
+  std::printf("| baseline | run | fixed | fixed after 5 min | h / v RMS (fixed) | fixed > 10 cm off | fixed DDs / right / wrong | wall |\n");
+  std::printf("|---|---|---|---|---|---|---|---|\n");
+  {
+    const std::string sim = root + "/40km/sim";
+    const auto truth = io::readTruthCsv(sim + "/truth.csv");
+    print("40 km", solve(sim, root + "/40km/cluster", "imu: " + sim + "/imu.csv\ncluster: " + sim + "/cluster.yaml\n",
+                         "slipguard, 4-IMU cluster", truth));
+  }
+  {
+    const std::string sim = root + "/10km/sim";
+    const auto truth = io::readTruthCsv(sim + "/truth.csv");
+    print("10 km", solve(sim, root + "/10km/l1_auto", "frequencies: 1\n", "slipguard, L1 only", truth));
+    print("10 km", solve(sim, root + "/10km/l1_off", "frequencies: 1\nionosphere: off\ntroposphere: model\n",
+                         "slipguard, L1 only, off / model (before)", truth));
+  }
+  for (const int km : {20, 40}) {
+    const std::string dir = root + "/" + std::to_string(km) + "km_hard";
+    const std::string sim = simulateVariant(dir + "/sim", km, {{"iono_residual_per_km: 3.0e-4", "iono_residual_per_km: 9.0e-4"},
+                                                              {"tropo_wet_sigma_m: ", "tropo_wet_sigma_m: 0.03  # was "}});
+    print(std::to_string(km) + " km", solve(sim, dir + "/auto", "", "slipguard, 3x the ionosphere, 3 cm wet delays",
+                                            io::readTruthCsv(sim + "/truth.csv")));
+  }
+  for (const int seconds : {60, 120}) {
+    const std::string dir = root + "/40km_" + std::to_string(seconds) + "s";
+    const std::string sim = simulateVariant(dir + "/sim", 40, {{"duration_s: 900", "duration_s: " + std::to_string(seconds)}});
+    const auto truth = io::readTruthCsv(sim + "/truth.csv");
+    const std::string label = "the first " + std::to_string(seconds) + " s, ";
+    print("40 km", solve(sim, dir + "/weighted", "", "slipguard, " + label + "weighted", truth));
+    print("40 km", solve(sim, dir + "/float", "ionosphere: float\n", "slipguard, " + label + "float", truth));
+  }
+
+  const std::string data = SLIPGUARD_SHARED_DATA_DIR;
+  std::printf("\nReal 5.3 km sessions (L1+L2)\n\n| session | result | wall |\n|---|---|---|\n");
+  const std::string base3034 = "base_position_ecef: [-3959400.631, 3385704.533, 3667523.111]\n";
+  for (const char* iono : {"off", "float", "weighted"}) {
+    const std::string mode = std::string("ionosphere: ") + iono + "\n";
+    if (fs::exists(data + "/sept_3034/SEPT265G.21O"))
+      realSession(std::string("sept_3034, ") + mode.substr(0, mode.size() - 1), root + "/sept_" + iono,
+                  "rover: " + data + "/sept_3034/SEPT265G.21O\nbase: " + data + "/sept_3034/3034265G.21O\nnav: [" + data +
+                      "/sept_3034/SEPT2650.21P]\n" + base3034 + "systems: [G, E, J]\nfrequencies: 2\n" + mode,
+                  std::nullopt);
+    if (fs::exists(data + "/cssrlib_078/SEPT078M.21O"))
+      realSession(std::string("cssrlib_078 (60 s), ") + mode.substr(0, mode.size() - 1), root + "/cssrlib_" + iono,
+                  "rover: " + data + "/cssrlib_078/SEPT078M.21O\nbase: " + data + "/cssrlib_078/3034078M1.21O\nnav: [" +
+                      data + "/cssrlib_078/SEPT078M.21P]\n" + base3034 + "systems: [G, E, C, J]\nfrequencies: 2\n" + mode,
+                  Eigen::Vector3d(-3962108.673, 3381309.574, 3668678.638));
   }
   return 0;
 }
