@@ -51,8 +51,9 @@ AtmosphereModel chooseAtmosphere(IonosphereMode ionosphere, TroposphereMode trop
 }
 
 AtmosphereModel chooseAtmosphere(IonosphereMode ionosphere, TroposphereMode troposphere, const Session& session) {
-  if (session.epochs.empty()) return chooseAtmosphere(ionosphere, troposphere, 0.0, 0.0);
-  const Eigen::Vector3d rover = session.epochs.front().sppPosition;
+  const auto first = std::find_if(session.epochs.begin(), session.epochs.end(), [](const SessionEpoch& e) { return e.sppValid; });
+  if (first == session.epochs.end()) return chooseAtmosphere(ionosphere, troposphere, 0.0, 0.0);
+  const Eigen::Vector3d rover = first->sppPosition;
   const double km = (rover - session.basePosition).norm() * 1e-3;
   const double dh = ecefToGeodetic(rover).h - ecefToGeodetic(session.basePosition).h;
   return chooseAtmosphere(ionosphere, troposphere, km, dh);

@@ -4,6 +4,7 @@
 #include "slipguard/graph/atmosphere_model.h"
 
 #include "slipguard/core/error.h"
+#include "slipguard/core/frames.h"
 
 #include <gtest/gtest.h>
 
@@ -47,6 +48,25 @@ TEST(AtmosphereModel, SigmasGrowWithTheBaseline) {
   EXPECT_FALSE(none.ionosphere);
   EXPECT_FALSE(none.wetZenith);
   EXPECT_TRUE(chooseAtmosphere(IonosphereMode::Off, TroposphereMode::Estimate, 0.5, 0.0).wetZenith);
+}
+
+// A session: the first epoch with a valid single-point position decides (an epoch without one
+// holds a zero vector, which is 6,400 km from any base).
+TEST(AtmosphereModel, SessionBaselineFromTheFirstValidSinglePointPosition) {
+  Session session;
+  session.basePosition = geodeticToEcef({0.6135, 2.3905, 60.0});
+  SessionEpoch none, valid;
+  valid.sppValid = true;
+  const Eigen::Matrix3d enuToEcef = rotationEcefToEnu(0.6135, 2.3905).transpose();
+  valid.sppPosition = session.basePosition + enuToEcef * Eigen::Vector3d(12000.0, 16000.0, 300.0);
+  session.epochs = {none, valid};
+  const AtmosphereModel m = chooseAtmosphere(IonosphereMode::Auto, TroposphereMode::Auto, session);
+  EXPECT_NEAR(m.baselineKm, 20.0, 0.01);
+  EXPECT_NEAR(m.heightDifferenceM, 300.0 + 31.4, 1.0);  // the plane 20 km out is 31 m above the ellipsoid
+  EXPECT_TRUE(m.ionosphere);
+  session.epochs = {none};
+  EXPECT_EQ(chooseAtmosphere(IonosphereMode::Auto, TroposphereMode::Auto, session).baselineKm, 0.0);
+  EXPECT_FALSE(chooseAtmosphere(IonosphereMode::Auto, TroposphereMode::Auto, session).ionosphere);
 }
 
 TEST(AtmosphereModel, ConfigWords) {

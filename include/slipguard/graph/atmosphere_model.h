@@ -60,7 +60,8 @@ struct AtmosphereModel {
 /// The choice for a baseline of `baselineKm` and rover - base height `heightDifferenceM`.
 AtmosphereModel chooseAtmosphere(IonosphereMode ionosphere, TroposphereMode troposphere, double baselineKm,
                                  double heightDifferenceM);
-/// The same for a session: the baseline and height difference at its first epoch (SPP).
+/// The same for a session: the baseline and height difference at its first epoch with a single-
+/// point position (none: taken as a zero baseline).
 AtmosphereModel chooseAtmosphere(IonosphereMode ionosphere, TroposphereMode troposphere, const Session& session);
 
 }  // namespace slipguard::graph
