@@ -10,7 +10,9 @@
 # Run: slipguard simulate data/sim_drive.yaml -o out/sim
 # Writes into the -o folder: imu.csv (raw counts), cluster.yaml, calib_imuN.yaml, truth.csv
 # (antenna position/velocity, board attitude), imu_bias_truth.csv, scenario.yaml (this text), and
-# with GNSS on: rover.obs, base.obs, brdc.nav (RINEX 3.04) and slips_truth.csv.
+# with GNSS on: rover.obs, base.obs, brdc.nav (RINEX 3.04) and slips_truth.csv, ambiguities_truth.csv,
+# ionosphere_truth.csv (each satellite's L1 slant delay at both receivers) and, with a wet delay,
+# wet_delay_truth.csv.
 # imu_bias_truth.csv, "gpst,imu,bgx,bgy,bgz,bax,bay,baz": each IMU's true bias that is left in its
 # output after its calib_imuN.yaml is applied (what a user who calibrates with those files still
 # has): run-to-run change since the calibration + in-run instability/random walk + fault bias
@@ -102,6 +104,8 @@ gnss:
                                           # burst_phase_m [0.02], burst_code_m [1.0]
   iono_residual_per_km: 3.0e-4            # rover-only extra ionosphere, fraction of the delay per km of baseline
   tropo_residual_m: 0.0                   # rover-only zenith troposphere error, mapped 1/sin(el) [0]
+  # tropo_wet_sigma_m: 0.015             # each receiver's residual zenith wet delay, drawn N(0, this) [0]
+  # tropo_wet_walk_m_per_sqrt_h: 0.01     # ... then a random walk of this (m per sqrt h), mapped 1/sin(el) [0]
   receiver_clock_drift: 1.0e-8            # receivers' clock drift bound, s/s [1e-8]
   # rover_pco_enu_m: [0, 0, 0.10]         # antenna phase-centre offset east/north/up from the ARP [0 0 0]
   # base_pco_enu_m: [0, 0, 0]             # the same at the base (solve with an antex: that has them)

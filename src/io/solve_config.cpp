@@ -93,7 +93,7 @@ bool isSolveConfigKey(const std::string& key) {
       "min_success_rate", "min_fixed_ambiguities", "min_fixed_per_epoch", "max_fixed_sigma_m", "max_iterations",
       "max_imu_bridge_s", "slip_repair", "slip_false_alarm", "max_slip_repair_gap_s", "rover_format", "base_format",
       "base_wait_s", "max_base_age_s", "stream_timeout_s", "stream_header_timeout_s", "gga_interval_s", "output",
-      "output_format"};
+      "output_format", "ionosphere", "troposphere"};
   return known.count(key) > 0;
 }
 
@@ -213,6 +213,16 @@ SolveConfig readSolveConfig(const std::string& path) {
       throw Error("'mode': expected batch or window, got '" + c.mode + "'", path, lineOf(root["mode"]));
   }
   c.windowSeconds = positive(root, "window_s", path, c.windowSeconds);
+  if (root["ionosphere"]) {
+    c.ionosphere = yamlString(root, "ionosphere", path);
+    if (c.ionosphere != "auto" && c.ionosphere != "off" && c.ionosphere != "weighted" && c.ionosphere != "float")
+      throw Error("'ionosphere': expected auto, off, weighted or float, got '" + c.ionosphere + "'", path, lineOf(root["ionosphere"]));
+  }
+  if (root["troposphere"]) {
+    c.troposphere = yamlString(root, "troposphere", path);
+    if (c.troposphere != "auto" && c.troposphere != "model" && c.troposphere != "estimate")
+      throw Error("'troposphere': expected auto, model or estimate, got '" + c.troposphere + "'", path, lineOf(root["troposphere"]));
+  }
   if (root["systems"]) {
     const YAML::Node s = root["systems"];
     if (!s.IsSequence() || s.size() == 0) throw Error("'systems': expected a list such as [G, E, C, J]", path, lineOf(s));

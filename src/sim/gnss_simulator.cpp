@@ -43,6 +43,8 @@ struct Receiver {
   std::map<gnss::SatId, ArcState> arcs;
   std::mt19937_64 rng;
   std::mt19937_64 burstRng;  // multipath bursts: a stream of their own, the other noise unchanged
+  std::mt19937_64 tropoRng;  // the residual wet delay: likewise
+  double wetZenith = 0.0;    // residual zenith wet delay (m), a random walk
 };
 
 struct PendingSlip {
@@ -89,6 +91,9 @@ GnssRunSummary GnssSimulator::run(const std::string& roverPath, const std::strin
   GnssRunSummary summary;
   slips_.clear();
   ambiguities_.clear();
+  wetDelays_.clear();
+  ionosphereTruth_.clear();
+  const bool wetDelay = g.tropo_residual_m > 0.0 || g.tropo_wet_sigma_m > 0.0 || g.tropo_wet_walk_m_per_sqrt_h > 0.0;
 
   const auto periodUs = static_cast<std::int64_t>(std::llround(1e6 / g.rate_hz));
   const auto endUs = static_cast<std::int64_t>(std::llround(sc.duration_s * 1e6));
@@ -102,6 +107,8 @@ GnssRunSummary GnssSimulator::run(const std::string& roverPath, const std::strin
     rx.rover = r == 0;
     rx.rng.seed(streamSeed(sc.seed, kSeedGnssNoise, static_cast<std::uint64_t>(r)));
     rx.burstRng.seed(streamSeed(sc.seed, kSeedMultipathBursts, static_cast<std::uint64_t>(r)));
+    rx.tropoRng.seed(streamSeed(sc.seed, kSeedTroposphere, static_cast<std::uint64_t>(r)));
+    if (g.tropo_wet_sigma_m > 0.0) rx.wetZenith = g.tropo_wet_sigma_m * std::normal_distribution<double>(0.0, 1.0)(rx.tropoRng);
     std::mt19937_64 clockRng(streamSeed(sc.seed, kSeedClock, static_cast<std::uint64_t>(r)));
     std::uniform_real_distribution<double> u(-1.0, 1.0);
     rx.clock0 = 1e-4 * u(clockRng);
@@ -172,6 +179,8 @@ GnssRunSummary GnssSimulator::run(const std::string& roverPath, const std::strin
   const double mpPhi = std::exp(-dt / g.multipath_tau_s), mpDrive = std::sqrt(1.0 - mpPhi * mpPhi);
   const double burstPhi = std::exp(-dt / 1.0), burstDrive = std::sqrt(1.0 - burstPhi * burstPhi);
   const double burstStart = g.multipath_bursts_per_min / 60.0 * dt;  // probability per epoch and satellite
+  const double wetStep = g.tropo_wet_walk_m_per_sqrt_h * std::sqrt(dt / 3600.0);  // per epoch, 1 sigma
+  std::normal_distribution<double> wetN01(0.0, 1.0);  // its own (a distribution may keep a draw of its engine)
   std::normal_distribution<double> n01(0.0, 1.0);
   std::uniform_real_distribution<double> u01(0.0, 1.0);
   std::map<gnss::SatId, bool> roverSeen;
@@ -182,9 +191,11 @@ GnssRunSummary GnssSimulator::run(const std::string& roverPath, const std::strin
     const GpsTime tag = addMicroseconds(sc.start, us);
     const double tRel = static_cast<double>(us) * 1e-6;
     Eigen::Vector3d roverPosition = Eigen::Vector3d::Zero();
+    std::map<gnss::SatId, std::pair<double, double>> ionoAt;  // (rover, base) L1 delay of this epoch
 
     for (int r = 0; r < 2; ++r) {
       Receiver& rx = receivers[r];
+      if (k > 0 && wetStep > 0.0) rx.wetZenith += wetStep * wetN01(rx.tropoRng);
       const double clock = rx.clock0 + rx.clockDrift * tRel;
       const GpsTime reception = tag - clock;  // the tag runs ahead of GPST by the clock offset
       Eigen::Vector3d pos = sc.base_ecef, vel = Eigen::Vector3d::Zero();
@@ -333,7 +344,9 @@ GnssRunSummary GnssSimulator::run(const std::string& roverPath, const std::strin
                                       ? gnss::klobucharDelay(ionosphere_.gpsAlpha, ionosphere_.gpsBeta, tag, llh, geo.azel)
                                       : 0.0;
         const double ionoL1 = ionoL1Base * (1.0 + (rx.rover ? g.iono_residual_per_km * baselineKm * ionoGain[sat] : 0.0));
-        const double tropo = gnss::saastamoinenDelay(llh, el) + (rx.rover ? g.tropo_residual_m / sinEl : 0.0);
+        (rx.rover ? ionoAt[sat].first : ionoAt[sat].second) = ionoL1;
+        const double tropo =
+            gnss::saastamoinenDelay(llh, el) + ((rx.rover ? g.tropo_residual_m : 0.0) + rx.wetZenith) / sinEl;
         const double clockTerm = kSpeedOfLight * (clock - geo.state.clockBias);
         const double clockRate = kSpeedOfLight * (rx.clockDrift - geo.state.clockDrift);
         const double mpScale = std::exp(-el * constants::kRadToDeg / 20.0);
@@ -385,6 +398,8 @@ GnssRunSummary GnssSimulator::run(const std::string& roverPath, const std::strin
       }
       (rx.rover ? roverWriter : baseWriter).write(epoch);
     }
+    if (wetDelay) wetDelays_.push_back({tag, g.tropo_residual_m + receivers[0].wetZenith, receivers[1].wetZenith});
+    for (const auto& [sat, iono] : ionoAt) ionosphereTruth_.push_back({tag, sat.toString(), iono.first, iono.second});
     ++summary.epochs;
   }
   if (progress) progress("gnss", epochCount, epochCount);
