@@ -5,6 +5,7 @@
 #include "slipguard/io/atomic_file.h"
 #include "slipguard/io/pos_file.h"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
@@ -48,63 +49,77 @@ io::PosRecord posRecordOf(const EpochSolution& e) {
   return r;
 }
 
-void writeSolutionPos(std::ostream& out, const SmootherResult& result, const io::SolveConfig& config) {
-  std::vector<io::PosRecord> records;
-  records.reserve(result.epochs.size());
-  for (const auto& e : result.epochs) records.push_back(posRecordOf(e));
+std::vector<std::string> solutionPosHeader(bool imu, const io::SolveConfig& config) {
   std::vector<std::string> header{"program   : slipguard " SLIPGUARD_VERSION " solve (batch factor-graph smoother)"};
   for (const auto& f : inputFilesOf(config)) header.push_back("inp file  : " + f);
-  header.push_back(result.imu ? "pos mode  : Kinematic (batch smoother, preintegrated IMU factors)"
-                              : "pos mode  : Kinematic (batch smoother, white-noise acceleration)");
+  header.push_back(imu ? "pos mode  : Kinematic (batch smoother, preintegrated IMU factors)"
+                       : "pos mode  : Kinematic (batch smoother, white-noise acceleration)");
   header.push_back("freqs     : " + std::to_string(config.frequencies));
   header.push_back("elev mask : " + fmt("%.1f deg", config.elevationMaskDeg));
   header.push_back("navi sys  : " + config.systems);
   header.push_back("amb res   : LAMBDA wide-lane first, ratio " + fmt("%.1f", config.ratioThreshold) +
                    ", success rate " + fmt("%.4f", config.minSuccessRate) + ", partial, hold");
-  io::writePos(out, records, io::PosFormat::LatLonHeight, header);
+  return header;
 }
 
-void writeStatesCsv(std::ostream& out, const SmootherResult& result) {
+void writeSolutionPos(std::ostream& out, const SmootherResult& result, const io::SolveConfig& config) {
+  io::writePosHeader(out, io::PosFormat::LatLonHeight, solutionPosHeader(result.imu, config));
+  for (const auto& e : result.epochs) io::writePosRecord(out, posRecordOf(e), io::PosFormat::LatLonHeight);
+}
+
+void writeStatesHeader(std::ostream& out, bool imu) {
   out << "gpst,x,y,z,vx,vy,vz,sdx,sdy,sdz,q,ns,carrier_dd,fixed_dd";
-  if (result.imu)
+  if (imu)
     out << ",qw,qx,qy,qz,roll_deg,pitch_deg,heading_deg,bgx,bgy,bgz,bax,bay,baz,"
            "sd_tilt_e_deg,sd_tilt_n_deg,sd_heading_deg,sd_bgx,sd_bgy,sd_bgz,sd_bax,sd_bay,sd_baz";
   out << '\n';
-  char buf[320];
-  for (const auto& e : result.epochs) {
-    std::snprintf(buf, sizeof buf, "%s,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%d,%d,%d,%d",
-                  e.time.toString().c_str(), e.position.x(), e.position.y(), e.position.z(), e.velocity.x(),
-                  e.velocity.y(), e.velocity.z(), std::sqrt(e.positionCovariance(0, 0)),
-                  std::sqrt(e.positionCovariance(1, 1)), std::sqrt(e.positionCovariance(2, 2)), e.quality, e.satellites,
-                  e.carrierDds, e.fixedDds);
-    out << buf;
-    if (result.imu) {
-      const Geodetic g = ecefToGeodetic(e.position);
-      const LevelAttitude a = levelAttitude(e.attitude.toRotationMatrix(), g.lat, g.lon);
-      std::snprintf(buf, sizeof buf, ",%.9f,%.9f,%.9f,%.9f,%.4f,%.4f,%.4f,%.4e,%.4e,%.4e,%.4e,%.4e,%.4e", e.attitude.w(),
-                    e.attitude.x(), e.attitude.y(), e.attitude.z(), a.roll * constants::kRadToDeg,
-                    a.pitch * constants::kRadToDeg, a.heading * constants::kRadToDeg, e.bias[0], e.bias[1], e.bias[2],
-                    e.bias[3], e.bias[4], e.bias[5]);
-      out << buf;
-      // Attitude sigmas as rotations about the local east, north and up axes (deg).
-      const Eigen::Matrix3d R = rotationEcefToEnu(g.lat, g.lon);
-      const Eigen::Vector3d sdAttitude = (R * e.attitudeCovariance * R.transpose()).diagonal().cwiseSqrt();
-      const Eigen::Matrix<double, 6, 1> sdBias = e.biasCovariance.diagonal().cwiseSqrt();
-      std::snprintf(buf, sizeof buf, ",%.4f,%.4f,%.4f,%.3e,%.3e,%.3e,%.3e,%.3e,%.3e", sdAttitude[0] * constants::kRadToDeg,
-                    sdAttitude[1] * constants::kRadToDeg, sdAttitude[2] * constants::kRadToDeg, sdBias[0], sdBias[1],
-                    sdBias[2], sdBias[3], sdBias[4], sdBias[5]);
-      out << buf;
-    }
-    out << '\n';
-  }
 }
 
-void writeResidualsCsv(std::ostream& out, const SessionProblem& problem) {
+void writeStatesRow(std::ostream& out, const EpochSolution& e, bool imu) {
+  char buf[320];
+  std::snprintf(buf, sizeof buf, "%s,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%d,%d,%d,%d",
+                e.time.toString().c_str(), e.position.x(), e.position.y(), e.position.z(), e.velocity.x(),
+                e.velocity.y(), e.velocity.z(), std::sqrt(e.positionCovariance(0, 0)),
+                std::sqrt(e.positionCovariance(1, 1)), std::sqrt(e.positionCovariance(2, 2)), e.quality, e.satellites,
+                e.carrierDds, e.fixedDds);
+  out << buf;
+  if (imu) {
+    const Geodetic g = ecefToGeodetic(e.position);
+    const LevelAttitude a = levelAttitude(e.attitude.toRotationMatrix(), g.lat, g.lon);
+    std::snprintf(buf, sizeof buf, ",%.9f,%.9f,%.9f,%.9f,%.4f,%.4f,%.4f,%.4e,%.4e,%.4e,%.4e,%.4e,%.4e", e.attitude.w(),
+                  e.attitude.x(), e.attitude.y(), e.attitude.z(), a.roll * constants::kRadToDeg,
+                  a.pitch * constants::kRadToDeg, a.heading * constants::kRadToDeg, e.bias[0], e.bias[1], e.bias[2],
+                  e.bias[3], e.bias[4], e.bias[5]);
+    out << buf;
+    // Attitude sigmas as rotations about the local east, north and up axes (deg).
+    const Eigen::Matrix3d R = rotationEcefToEnu(g.lat, g.lon);
+    const Eigen::Vector3d sdAttitude = (R * e.attitudeCovariance * R.transpose()).diagonal().cwiseSqrt();
+    const Eigen::Matrix<double, 6, 1> sdBias = e.biasCovariance.diagonal().cwiseSqrt();
+    std::snprintf(buf, sizeof buf, ",%.4f,%.4f,%.4f,%.3e,%.3e,%.3e,%.3e,%.3e,%.3e", sdAttitude[0] * constants::kRadToDeg,
+                  sdAttitude[1] * constants::kRadToDeg, sdAttitude[2] * constants::kRadToDeg, sdBias[0], sdBias[1],
+                  sdBias[2], sdBias[3], sdBias[4], sdBias[5]);
+    out << buf;
+  }
+  out << '\n';
+}
+
+void writeStatesCsv(std::ostream& out, const SmootherResult& result) {
+  writeStatesHeader(out, result.imu);
+  for (const auto& e : result.epochs) writeStatesRow(out, e, result.imu);
+}
+
+void writeResidualsHeader(std::ostream& out) {
   out << "gpst,factor,sat,ref_sat,signal,residual,sigma,normalized,robust_weight,arc\n";
-  std::vector<std::string> times;  // formatted once per epoch, not once per factor
-  for (const auto& s : problem.states()) times.push_back(s.time.toString());
+}
+
+void writeResidualRows(std::ostream& out, const SessionProblem& problem, const ResidualSpan& span) {
+  const auto& states = problem.states();
+  const int end = span.endEpoch < 0 ? static_cast<int>(states.size()) : span.endEpoch;
+  std::vector<std::string> times(states.size());  // formatted once per epoch, not once per factor
+  for (int k = std::max(span.firstEpoch, 0); k < end; ++k) times[static_cast<std::size_t>(k)] = states[static_cast<std::size_t>(k)].time.toString();
   std::string numbers;
   for (const auto& f : problem.factors()) {
+    if (f.epoch < span.firstEpoch || f.epoch >= end) continue;
     const FactorResidual r = problem.evaluate(f);
     const bool pair = f.kind == FactorKind::Code || f.kind == FactorKind::Carrier || f.kind == FactorKind::Doppler ||
                       f.kind == FactorKind::AmbiguityHold;
@@ -116,29 +131,40 @@ void writeResidualsCsv(std::ostream& out, const SessionProblem& problem) {
     for (const double v : {r.normalized, r.weight}) numbers += ',', appendNumber(numbers, v, std::chars_format::fixed, 4);
     numbers += ',';
     out << numbers;
-    if (f.arc >= 0) out << f.arc;
+    if (f.arc >= 0) out << (span.arcIds ? (*span.arcIds)[static_cast<std::size_t>(f.arc)] : f.arc);
     out << '\n';
   }
 }
 
-void writeSlipsCsv(std::ostream& out, const SlipStageResult& slips) {
+void writeResidualsCsv(std::ostream& out, const SessionProblem& problem) {
+  writeResidualsHeader(out);
+  writeResidualRows(out, problem, {});
+}
+
+void writeSlipsHeader(std::ostream& out) {
   // DESIGN.md's columns, then the jump's sigma (the float jump alone does not say how sure it is)
   // and a note: common_shift (the repair set a tunnel cluster's common shift, graph/arc_jumps.h)
   // or half_cycle (the new arc stays float).
   out << "gpst,sat,signal,detector,statistic,threshold,float_jump_cycles,repaired_cycles,status,jump_sigma_cycles,"
          "note\n";
+}
+
+void writeSlipRow(std::ostream& out, const SlipDecisionRecord& d) {
   char buf[160];
-  for (const auto& d : slips.decisions) {
-    out << d.time.toString() << ',' << d.sat.toString() << ',' << d.signal << ',' << d.detector << ',';
-    std::snprintf(buf, sizeof buf, "%.4g,%.4g,", d.statistic, d.threshold);
-    out << buf;
-    if (std::isfinite(d.floatJumpCycles)) out << fmt("%.4f", d.floatJumpCycles);
-    out << ',';
-    if (d.repairedCycles) out << *d.repairedCycles;
-    out << ',' << d.status << ',';
-    if (std::isfinite(d.jumpSigmaCycles)) out << fmt("%.4f", d.jumpSigmaCycles);
-    out << ',' << d.note << '\n';
-  }
+  out << d.time.toString() << ',' << d.sat.toString() << ',' << d.signal << ',' << d.detector << ',';
+  std::snprintf(buf, sizeof buf, "%.4g,%.4g,", d.statistic, d.threshold);
+  out << buf;
+  if (std::isfinite(d.floatJumpCycles)) out << fmt("%.4f", d.floatJumpCycles);
+  out << ',';
+  if (d.repairedCycles) out << *d.repairedCycles;
+  out << ',' << d.status << ',';
+  if (std::isfinite(d.jumpSigmaCycles)) out << fmt("%.4f", d.jumpSigmaCycles);
+  out << ',' << d.note << '\n';
+}
+
+void writeSlipsCsv(std::ostream& out, const SlipStageResult& slips) {
+  writeSlipsHeader(out);
+  for (const auto& d : slips.decisions) writeSlipRow(out, d);
 }
 
 void writeAmbiguitiesCsv(std::ostream& out, const SessionProblem& problem, const AmbiguityFixing& fixing) {

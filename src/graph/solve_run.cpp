@@ -1,11 +1,14 @@
 #include "slipguard/graph/solve_run.h"
 
 #include "slipguard/core/error.h"
+#include "slipguard/graph/chunked_run.h"
 #include "slipguard/graph/imu_session.h"
 #include "slipguard/graph/solve_outputs.h"
 #include "slipguard/graph/window_run.h"
 
 #include <chrono>
+#include <deque>
+#include <iterator>
 #include <optional>
 
 namespace slipguard::graph {
@@ -61,18 +64,18 @@ void insertImuBridgeEpochs(Session& session, double maxGapS) {
 }
 }  // namespace
 
-SolveRunReport runSolve(const io::SolveConfig& config, WarningLog& warnings, const io::ProgressFn& progress) {
-  if (config.mode == "window") return runWindowSolve(config, warnings);
-  if (config.mode != "batch") throw Error("unknown mode '" + config.mode + "' (batch or window)", config.path);
-  const auto start = std::chrono::steady_clock::now();
+void fitSessionToImu(Session& session, const ImuSession& imu, const io::SolveConfig& config, WarningLog& warnings) {
+  keepEpochsInsideImuSpan(session, imu, config, warnings);
+  insertImuBridgeEpochs(session, config.maxImuBridgeSeconds);
+}
+
+namespace {
+// The session of `config` as one problem (a session no longer than one chunk: chunked_run.h).
+SolveRunReport solveWhole(Session session, const std::optional<ImuSession>& imu, const io::SolveConfig& config,
+                          WarningLog& warnings, const io::ProgressFn& progress,
+                          std::chrono::steady_clock::time_point start) {
   SolveTimings timings;
-  Session session = readSession(config, warnings, progress);
-  std::optional<ImuSession> imu;
-  if (!config.imu.empty()) {
-    imu = readImuSession(config, warnings, progress);
-    keepEpochsInsideImuSpan(session, *imu, config, warnings);
-    insertImuBridgeEpochs(session, config.maxImuBridgeSeconds);
-  }
+  if (imu) fitSessionToImu(session, *imu, config, warnings);
   timings.readSeconds = since(start);
 
   auto t = std::chrono::steady_clock::now();
@@ -104,6 +107,33 @@ SolveRunReport runSolve(const io::SolveConfig& config, WarningLog& warnings, con
   report.fixingReason = result.fixing.reason;
   report.totalSeconds = since(start);
   return report;
+}
+}  // namespace
+
+SolveRunReport runSolve(const io::SolveConfig& config, WarningLog& warnings, const io::ProgressFn& progress) {
+  if (config.mode == "window") return runWindowSolve(config, warnings);
+  if (config.mode != "batch") throw Error("unknown mode '" + config.mode + "' (batch or window)", config.path);
+  const auto start = std::chrono::steady_clock::now();
+  // The epochs are read until they span more than one chunk (chunked_run.h): a shorter session
+  // is solved whole, a longer one goes on chunk by chunk from what was read.
+  SessionReader reader(config, warnings);
+  std::deque<SessionEpoch> epochs;
+  SessionEpoch epoch;
+  bool ended = false;
+  while (!ended && (epochs.empty() || epochs.back().time - epochs.front().time <= wholeSessionLimit(config))) {
+    if (reader.next(epoch)) {
+      if (progress) progress("epochs", reader.pairsRead(), 0);
+      epochs.push_back(std::move(epoch));
+    } else {
+      ended = true;
+    }
+  }
+  std::optional<ImuSession> imu;
+  if (!config.imu.empty()) imu = readImuSession(config, warnings, progress);
+  if (!ended) return runChunkedSolve(reader, std::move(epochs), imu ? &*imu : nullptr, config, warnings, progress);
+  Session session = reader.finish();
+  session.epochs.assign(std::make_move_iterator(epochs.begin()), std::make_move_iterator(epochs.end()));
+  return solveWhole(std::move(session), imu, config, warnings, progress, start);
 }
 
 }  // namespace slipguard::graph

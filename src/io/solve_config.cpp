@@ -68,7 +68,7 @@ SolveConfig readSolveConfig(const std::string& path) {
   if (!root.IsMap()) throw Error("expected a YAML map of keys (rover, base, nav, ...)", path);
   static const std::set<std::string> known{
       "rover", "base", "nav", "base_position", "base_position_ecef", "base_position_llh", "antex", "rover_antenna", "base_antenna", "imu", "cluster", "imu_select", "imu_noise", "mode",
-      "window_s", "systems", "frequencies", "elevation_mask_deg", "output_dir", "code_sigma_m", "carrier_sigma_m",
+      "window_s", "chunk_s", "overlap_s", "systems", "frequencies", "elevation_mask_deg", "output_dir", "code_sigma_m", "carrier_sigma_m",
       "doppler_sigma_mps", "motion_q_horizontal", "motion_q_vertical", "max_gap_s", "ratio_threshold",
       "min_success_rate", "min_fixed_ambiguities", "min_fixed_per_epoch", "max_fixed_sigma_m", "max_iterations",
       "max_imu_bridge_s", "slip_repair", "slip_false_alarm", "max_slip_repair_gap_s"};
@@ -143,6 +143,17 @@ SolveConfig readSolveConfig(const std::string& path) {
       throw Error("'mode': expected batch or window, got '" + c.mode + "'", path, lineOf(root["mode"]));
   }
   c.windowSeconds = positive(root, "window_s", path, c.windowSeconds);
+  c.chunkSeconds = positive(root, "chunk_s", path, c.chunkSeconds);
+  if (root["overlap_s"]) {
+    c.overlapSeconds = yamlDouble(root, "overlap_s", path);
+    if (!(c.overlapSeconds >= 0))
+      throw Error("'overlap_s': must be 0 or more", path, lineOf(root["overlap_s"]));
+  }
+  // The chunks advance by chunk_s - overlap_s: an overlap as long as the chunk never advances.
+  if (!(c.overlapSeconds < c.chunkSeconds))
+    throw Error("'overlap_s' (" + std::to_string(c.overlapSeconds) + " s) must be shorter than 'chunk_s' (" +
+                    std::to_string(c.chunkSeconds) + " s)",
+                path, lineOf(root[root["overlap_s"] ? "overlap_s" : "chunk_s"]));
   if (root["systems"]) {
     const YAML::Node s = root["systems"];
     if (!s.IsSequence() || s.size() == 0) throw Error("'systems': expected a list such as [G, E, C, J]", path, lineOf(s));

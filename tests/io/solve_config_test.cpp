@@ -135,6 +135,25 @@ TEST(SolveConfig, BadInputNamesFileLineAndKey) {
   EXPECT_NE(errorOf("- a\n- b\n").find("expected a YAML map"), std::string::npos);
 }
 
+// The chunked batch's keys: defaults, and an overlap that would never let the chunks advance.
+TEST(SolveConfig, ChunkKeys) {
+  const std::string withBase = "rover: rover.obs\nbase: base.obs\nnav: brdc.nav\nbase_position: header\n";
+  const SolveConfig d = readSolveConfig(setup(withBase) + "/solve.yaml");
+  EXPECT_DOUBLE_EQ(d.chunkSeconds, 3600.0);
+  EXPECT_DOUBLE_EQ(d.overlapSeconds, 300.0);
+  const SolveConfig c = readSolveConfig(setup(withBase + "chunk_s: 300\noverlap_s: 60\n") + "/solve.yaml");
+  EXPECT_DOUBLE_EQ(c.chunkSeconds, 300.0);
+  EXPECT_DOUBLE_EQ(c.overlapSeconds, 60.0);
+  EXPECT_NE(errorOf(withBase + "chunk_s: 0\n").find("'chunk_s': must be positive"), std::string::npos);
+  EXPECT_NE(errorOf(withBase + "chunk_s: -60\n").find("'chunk_s': must be positive"), std::string::npos);
+  EXPECT_NE(errorOf(withBase + "overlap_s: -1\n").find("'overlap_s': must be 0 or more"), std::string::npos);
+  const std::string e = errorOf(withBase + "chunk_s: 300\noverlap_s: 300\n");
+  EXPECT_NE(e.find("'overlap_s' (300"), std::string::npos) << e;
+  EXPECT_NE(e.find("shorter than 'chunk_s'"), std::string::npos) << e;
+  EXPECT_NE(e.find("solve.yaml:6"), std::string::npos) << e;
+  EXPECT_NE(errorOf(withBase + "chunk_s: 200\n").find("shorter than 'chunk_s' (200"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace slipguard::io
 

@@ -17,6 +17,7 @@
 
 #include <iosfwd>
 #include <string>
+#include <vector>
 
 namespace slipguard::graph {
 
@@ -29,9 +30,25 @@ Eigen::Matrix3d enuCovariance(const EpochSolution& e);
 /// The solution.pos row of an epoch (the ratio only where fixed).
 io::PosRecord posRecordOf(const EpochSolution& e);
 
+/// The .pos header lines (program, inputs, mode, options).
+std::vector<std::string> solutionPosHeader(bool imu, const io::SolveConfig& config);
 void writeSolutionPos(std::ostream& out, const SmootherResult& result, const io::SolveConfig& config);
+// Each file's header line and rows, for writers that put rows of several problems into one
+// file (the chunked batch, graph/chunked_run.h); the write*Csv functions are header + all rows.
+void writeStatesHeader(std::ostream& out, bool imu);
+void writeStatesRow(std::ostream& out, const EpochSolution& e, bool imu);
 void writeStatesCsv(std::ostream& out, const SmootherResult& result);
+/// The factors of epochs [firstEpoch, endEpoch) (endEpoch < 0: to the last); their arc column
+/// through arcIds (indexed by the problem's arc id) where given.
+struct ResidualSpan {
+  int firstEpoch = 0, endEpoch = -1;
+  const std::vector<int>* arcIds = nullptr;
+};
+void writeResidualsHeader(std::ostream& out);
+void writeResidualRows(std::ostream& out, const SessionProblem& problem, const ResidualSpan& span);
 void writeResidualsCsv(std::ostream& out, const SessionProblem& problem);
+void writeSlipsHeader(std::ostream& out);
+void writeSlipRow(std::ostream& out, const SlipDecisionRecord& d);
 void writeSlipsCsv(std::ostream& out, const SlipStageResult& slips);
 void writeAmbiguitiesCsv(std::ostream& out, const SessionProblem& problem, const AmbiguityFixing& fixing);
 /// Every input file, in the .pos header's order: the rover's pieces, the base's, the nav files.

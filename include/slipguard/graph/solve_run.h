@@ -1,7 +1,9 @@
 #pragma once
 // `slipguard solve` end to end: read the session, build the problem, smooth, write the outputs.
+// A batch session longer than one chunk (chunk_s) is solved chunk by chunk (graph/chunked_run.h).
 #include "slipguard/core/warnings.h"
 #include "slipguard/graph/batch_smoother.h"
+#include "slipguard/graph/imu_session.h"
 #include "slipguard/io/solve_config.h"
 
 namespace slipguard::graph {
@@ -14,6 +16,10 @@ struct SolveRunReport {
   std::size_t unsettledSolves = 0;  // window mode: per-epoch solves that ended on the budget still moving
   std::string fixingReason;
 };
+
+/// An IMU session's GNSS epochs: those outside the IMU's span dropped (counted warnings; fewer
+/// than two left is an error), IMU-only states inserted in gaps up to max_imu_bridge_s.
+void fitSessionToImu(Session& session, const ImuSession& imu, const io::SolveConfig& config, WarningLog& warnings);
 
 /// Solves `config` and writes its outputs into config.outputDir. Throws slipguard::Error for
 /// bad input (before anything is written).

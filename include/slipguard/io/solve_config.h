@@ -40,6 +40,10 @@ struct SolveConfig {
   // What to solve.
   std::string mode = "batch";     // batch | window
   double windowSeconds = 10.0;
+  // Chunked batch (graph/chunked_run.h): a batch session longer than chunkSeconds is solved as
+  // chunks of that length overlapping by overlapSeconds, stitched at the overlaps' middles.
+  double chunkSeconds = 3600.0;
+  double overlapSeconds = 300.0;
   std::string systems = "GECJ";  // letters of the systems to difference
   int frequencies = 2;           // 1, 2 or 3 bands per system (as rnx2rtkp -f)
   double elevationMaskDeg = 15.0;

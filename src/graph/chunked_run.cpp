@@ -1,0 +1,253 @@
+#include "slipguard/graph/chunked_run.h"
+
+#include "slipguard/core/error.h"
+#include "slipguard/graph/chunk_arcs.h"
+#include "slipguard/graph/chunked_outputs.h"
+
+#include <chrono>
+#include <cmath>
+#include <memory>
+#include <optional>
+
+namespace slipguard::graph {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+// One chunk's batch: the session it solved (the problem refers to it), the problem, the result.
+struct SolvedSpan {
+  std::unique_ptr<Session> session;
+  std::unique_ptr<SessionProblem> problem;
+  SmootherResult result;
+  double seconds = 0;
+};
+
+// The solved chunk whose rows wait for the next chunk's agreement.
+struct PendingChunk {
+  ChunkText text;
+  GpsTime start, last;
+  int sessionArcsBefore = 0;  // the session-arc counter before its pieces were matched
+  bool joined = false;
+};
+
+class ChunkedBatch {
+ public:
+  ChunkedBatch(SessionReader& reader, std::deque<SessionEpoch> epochs, const ImuSession* imu,
+               const io::SolveConfig& config, WarningLog& warnings, const io::ProgressFn& progress)
+      : reader_(reader), raw_(std::move(epochs)), imu_(imu), config_(config), warnings_(warnings),
+        progress_(progress), stride_(config.chunkSeconds - config.overlapSeconds),
+        outputs_(config, imu != nullptr) {
+    interval_ = reader.session().interval;
+    if (interval_ <= 0) {  // no INTERVAL in the header: the shortest step read (as SessionReader::finish)
+      interval_ = 1e9;
+      for (std::size_t k = 1; k < raw_.size(); ++k) interval_ = std::min(interval_, raw_[k].time - raw_[k - 1].time);
+      if (interval_ >= 1e9) interval_ = 1.0;
+    }
+  }
+
+  SolveRunReport run();
+
+ private:
+  void readUntil(const GpsTime& t);
+  SolvedSpan solve(const GpsTime& from, const GpsTime& to);
+  std::optional<GpsTime> nextStart(const GpsTime& start, const GpsTime& last);
+
+  SessionReader& reader_;
+  std::deque<SessionEpoch> raw_;  // unedited epochs from the pending chunk's start on
+  bool ended_ = false;
+  const ImuSession* imu_;
+  const io::SolveConfig& config_;
+  WarningLog& warnings_;
+  io::ProgressFn progress_;
+  double stride_, interval_ = 1.0;
+  ChunkedOutputs outputs_;
+  double solveSeconds_ = 0;
+  std::size_t rejoins_ = 0;
+};
+
+void ChunkedBatch::readUntil(const GpsTime& t) {
+  SessionEpoch epoch;
+  while (!ended_ && (raw_.empty() || raw_.back().time - t < 0.0)) {
+    if (!reader_.next(epoch)) {
+      ended_ = true;
+      break;
+    }
+    if (progress_) progress_("epochs", reader_.pairsRead(), 0);
+    raw_.push_back(std::move(epoch));
+  }
+}
+
+SolvedSpan ChunkedBatch::solve(const GpsTime& from, const GpsTime& to) {
+  const auto start = Clock::now();
+  SolvedSpan s;
+  s.session = std::make_unique<Session>(reader_.session());
+  s.session->interval = interval_;
+  for (const auto& e : raw_)
+    if (e.time - from >= 0.0 && e.time - to <= 0.0) s.session->epochs.push_back(e);
+  if (imu_) fitSessionToImu(*s.session, *imu_, config_, warnings_);
+  SmootherOptions options = smootherOptions(config_, interval_);
+  if (imu_) options.problem.imu = imu_;
+  s.result = runBatchSmoother(*s.session, s.problem, options, progress_);
+  if (!s.result.converged)
+    warnings_.warn("solve", "the chunk " + from.toString(1) + " to " + to.toString(1) +
+                                " did not converge in every stage (see summary.json)");
+  if (!s.result.covarianceComputed)
+    warnings_.warn("solve", "the chunk " + from.toString(1) + " to " + to.toString(1) +
+                                ": the position covariance could not be computed, no epoch in it is called fixed");
+  s.seconds = since(start);
+  solveSeconds_ += s.seconds;
+  return s;
+}
+
+// The next chunk's start: the first epoch at or after start + stride. Where the data leave a gap
+// the chunks do not overlap (warned), and chunks with no epoch at all are skipped (warned).
+std::optional<GpsTime> ChunkedBatch::nextStart(const GpsTime& start, const GpsTime& last) {
+  const GpsTime nominal = start + stride_;
+  for (const auto& e : raw_) {
+    if (e.time - nominal < 0.0) continue;
+    if (e.time - last > 0.0) {
+      const double gap = e.time - last;
+      const int empty = static_cast<int>(std::floor((e.time - nominal) / stride_));
+      if (empty >= 1)
+        warnings_.warn(kWarnChunkWithoutData, "no epoch from " + last.toString(1) + " to " + e.time.toString(1) + " (" +
+                                                  std::to_string(gap) + " s): " + std::to_string(empty) +
+                                                  " chunk(s) without data skipped; the next starts at the data");
+      else
+        warnings_.warn(kWarnChunkGap, "no epoch from " + last.toString(1) + " to " + e.time.toString(1) +
+                                          ": the chunks before and after share no overlap, their integers are not compared");
+    }
+    return e.time;
+  }
+  return std::nullopt;
+}
+
+SolveRunReport ChunkedBatch::run() {
+  const auto start = Clock::now();
+  const double tail = config_.chunkSeconds + 0.5 * stride_;
+  GpsTime chunkStart = raw_.front().time;
+  std::vector<ArcPiece> committed;  // the last committed chunk's pieces
+  std::optional<PendingChunk> pending;
+  std::optional<GpsTime> writtenFrom;
+  int sessionArcs = 0, index = 0;
+  for (;;) {
+    readUntil(chunkStart + tail);
+    const bool last = ended_ && raw_.back().time - chunkStart <= tail;
+    GpsTime chunkLast = chunkStart;
+    for (const auto& e : raw_)
+      if (e.time - chunkStart >= 0.0 && (last || e.time - (chunkStart + config_.chunkSeconds) < 0.0)) chunkLast = e.time;
+    const std::optional<GpsTime> next = last ? std::nullopt : nextStart(chunkStart, chunkLast);
+    // Written up to the middle of the overlap with the next chunk (its start where they do not overlap).
+    std::optional<GpsTime> to;
+    if (next) to = chunkLast - *next > 0.0 ? *next + 0.5 * (chunkLast - *next) : *next;
+
+    SolvedSpan span = solve(chunkStart, chunkLast);
+    std::vector<ArcPiece> pieces = arcPiecesOf(*span.problem, span.result);
+    const int arcsBefore = sessionArcs;
+    matchPieces(pending ? pending->text.pieces : std::vector<ArcPiece>{}, pieces, sessionArcs);
+    ChunkAgreement agreement;
+    if (pending) agreement = compareIntegers(pending->text.pieces, pieces);
+
+    if (pending && agreement.disagreeing > 0 && !pending->joined) {
+      std::string what = std::to_string(agreement.disagreeing) + " of " + std::to_string(agreement.compared) +
+                         " integer differences of the arcs they share differ";
+      for (const auto& e : agreement.examples) what += "; " + e;
+      warnings_.warn(kWarnChunksDisagree, "the chunks starting " + pending->start.toString(1) + " and " +
+                                              chunkStart.toString(1) + " disagree (" + what +
+                                              "): their joined span is solved again as one");
+      span = SolvedSpan{};  // free the chunk before the joined solve
+      pieces.clear();
+      sessionArcs = pending->sessionArcsBefore;
+      SolvedSpan joined = solve(pending->start, chunkLast);
+      std::vector<ArcPiece> joinedPieces = arcPiecesOf(*joined.problem, joined.result);
+      matchPieces(committed, joinedPieces, sessionArcs);
+      const ChunkAgreement withCommitted = compareIntegers(committed, joinedPieces);
+      ChunkRecord record = pending->text.record;
+      const int pendingIndex = record.index;
+      const GpsTime pendingStart = pending->start;
+      const int arcsBeforePending = pending->sessionArcsBefore;
+      pending.emplace();
+      pending->text = chunkTextOf(*joined.problem, joined.result, std::move(joinedPieces), writtenFrom, to);
+      pending->text.record.index = pendingIndex;
+      pending->text.record.joined = true;
+      pending->text.record.sharedArcs = withCommitted.shared;
+      pending->text.record.comparedIntegers = withCommitted.compared;
+      pending->text.record.disagreeingIntegers = withCommitted.disagreeing;
+      pending->text.record.seconds = joined.seconds;
+      pending->start = pendingStart;
+      pending->last = chunkLast;
+      pending->sessionArcsBefore = arcsBeforePending;
+      pending->joined = true;
+      ++rejoins_;
+    } else {
+      if (pending && agreement.disagreeing > 0)
+        warnings_.warn(kWarnChunksDisagree,
+                       "the chunk starting " + chunkStart.toString(1) + " disagrees with the joined span before it (" +
+                           std::to_string(agreement.disagreeing) + " of " + std::to_string(agreement.compared) +
+                           " integer differences): kept as solved (a joined span is not joined again)");
+      const std::optional<GpsTime> from = pending ? pending->text.record.to : writtenFrom;
+      ChunkText text = chunkTextOf(*span.problem, span.result, std::move(pieces), from, to);
+      text.record.index = index;
+      text.record.sharedArcs = agreement.shared;
+      text.record.comparedIntegers = agreement.compared;
+      text.record.disagreeingIntegers = agreement.disagreeing;
+      text.record.seconds = span.seconds;
+      span = SolvedSpan{};
+      if (pending) {
+        committed = pending->text.pieces;
+        writtenFrom = pending->text.record.to;
+        outputs_.commit(std::move(pending->text));
+      }
+      pending.emplace();
+      pending->text = std::move(text);
+      pending->start = chunkStart;
+      pending->last = chunkLast;
+      pending->sessionArcsBefore = arcsBefore;
+    }
+    if (last) break;
+    // Kept: the pending chunk's epochs (a joined solve may need them) and what follows.
+    while (!raw_.empty() && raw_.front().time - pending->start < 0.0) raw_.pop_front();
+    chunkStart = *next;
+    ++index;
+  }
+  outputs_.commit(std::move(pending->text));
+  const Session& session = reader_.finish();
+  io::JsonObject timings;
+  timings.add("solve_s", solveSeconds_).add("total_s", since(start));
+  outputs_.finish(session, warnings_, timings, rejoins_);
+
+  SolveRunReport report;
+  report.epochs = outputs_.epochs();
+  const EpochCounts counts = outputs_.counts();
+  report.fixedEpochs = counts.fixed;
+  report.floatEpochs = counts.floating;
+  report.codeOnlyEpochs = counts.codeOnly;
+  report.bridgedEpochs = counts.bridged;
+  report.arcs = outputs_.sessionArcs();
+  report.ddAmbiguities = outputs_.ddAmbiguities();
+  report.fixedAmbiguities = outputs_.fixedAmbiguities();
+  report.converged = true;
+  report.ratio = 1e300;
+  for (const auto& c : outputs_.chunks()) {
+    report.converged = report.converged && c.converged;
+    report.ratio = std::min(report.ratio, c.ratio);
+    if (report.fixingReason.empty()) report.fixingReason = c.fixingReason;
+  }
+  report.totalSeconds = since(start);
+  return report;
+}
+
+}  // namespace
+
+double wholeSessionLimit(const io::SolveConfig& config) {
+  return config.chunkSeconds + 0.5 * (config.chunkSeconds - config.overlapSeconds);
+}
+
+SolveRunReport runChunkedSolve(SessionReader& reader, std::deque<SessionEpoch> epochs, const ImuSession* imu,
+                               const io::SolveConfig& config, WarningLog& warnings, const io::ProgressFn& progress) {
+  if (epochs.empty()) throw Error("no epoch to solve", config.rover);
+  ChunkedBatch batch(reader, std::move(epochs), imu, config, warnings, progress);
+  return batch.run();
+}
+
+}  // namespace slipguard::graph
