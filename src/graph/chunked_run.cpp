@@ -34,9 +34,10 @@ struct PendingChunk {
 class ChunkedBatch {
  public:
   ChunkedBatch(SessionReader& reader, std::deque<SessionEpoch> epochs, const ImuSession* imu,
-               const io::SolveConfig& config, WarningLog& warnings, const io::ProgressFn& progress)
+               const io::SolveConfig& config, WarningLog& warnings, const io::ProgressFn& progress,
+               const ChunkedRunHooks& hooks)
       : reader_(reader), raw_(std::move(epochs)), imu_(imu), config_(config), warnings_(warnings),
-        progress_(progress), stride_(config.chunkSeconds - config.overlapSeconds),
+        progress_(progress), hooks_(hooks), stride_(config.chunkSeconds - config.overlapSeconds),
         outputs_(config, imu != nullptr) {
     interval_ = reader.session().interval;
     if (interval_ <= 0) {  // no INTERVAL in the header: the shortest step read (as SessionReader::finish)
@@ -50,16 +51,21 @@ class ChunkedBatch {
 
  private:
   void readUntil(const GpsTime& t);
-  SolvedSpan solve(const GpsTime& from, const GpsTime& to);
+  SolvedSpan solve(std::unique_ptr<Session> session);
+  // The chunk ending at `last`, out of raw_ (what the next chunk, from `next`, needs stays there).
+  std::unique_ptr<Session> takeChunk(const GpsTime& last, const std::optional<GpsTime>& next);
+  // [from, to] read again from the files (a joined solve: the chunks' epochs were given away).
+  std::unique_ptr<Session> readSpan(const GpsTime& from, const GpsTime& to);
   std::optional<GpsTime> nextStart(const GpsTime& start, const GpsTime& last);
 
   SessionReader& reader_;
-  std::deque<SessionEpoch> raw_;  // unedited epochs from the pending chunk's start on
+  std::deque<SessionEpoch> raw_;  // epochs read, from the next chunk's start on
   bool ended_ = false;
   const ImuSession* imu_;
   const io::SolveConfig& config_;
   WarningLog& warnings_;
   io::ProgressFn progress_;
+  ChunkedRunHooks hooks_;
   double stride_, interval_ = 1.0;
   ChunkedOutputs outputs_;
   double solveSeconds_ = 0;
@@ -78,13 +84,12 @@ void ChunkedBatch::readUntil(const GpsTime& t) {
   }
 }
 
-SolvedSpan ChunkedBatch::solve(const GpsTime& from, const GpsTime& to) {
+SolvedSpan ChunkedBatch::solve(std::unique_ptr<Session> session) {
   const auto start = Clock::now();
   SolvedSpan s;
-  s.session = std::make_unique<Session>(reader_.session());
+  s.session = std::move(session);
   s.session->interval = interval_;
-  for (const auto& e : raw_)
-    if (e.time - from >= 0.0 && e.time - to <= 0.0) s.session->epochs.push_back(e);
+  const GpsTime from = s.session->epochs.front().time, to = s.session->epochs.back().time;
   if (imu_) fitSessionToImu(*s.session, *imu_, config_, warnings_);
   SmootherOptions options = smootherOptions(config_, interval_);
   if (imu_) options.problem.imu = imu_;
@@ -98,6 +103,33 @@ SolvedSpan ChunkedBatch::solve(const GpsTime& from, const GpsTime& to) {
   s.seconds = since(start);
   solveSeconds_ += s.seconds;
   return s;
+}
+
+std::unique_ptr<Session> ChunkedBatch::takeChunk(const GpsTime& last, const std::optional<GpsTime>& next) {
+  auto session = std::make_unique<Session>(reader_.session());
+  // The epochs before the next chunk's start are its alone (moved); the overlap is copied.
+  while (!raw_.empty() && raw_.front().time - last <= 0.0) {
+    if (next && raw_.front().time - *next >= 0.0) break;
+    session->epochs.push_back(std::move(raw_.front()));
+    raw_.pop_front();
+  }
+  for (const auto& e : raw_)
+    if (e.time - last <= 0.0) session->epochs.push_back(e);
+  return session;
+}
+
+std::unique_ptr<Session> ChunkedBatch::readSpan(const GpsTime& from, const GpsTime& to) {
+  SessionReaderOptions options;
+  options.from = from;
+  options.to = to;
+  WarningLog quiet;  // its warnings were counted when the span was first read
+  quiet.setSink(nullptr);
+  SessionReader reader(config_, quiet, options);
+  auto session = std::make_unique<Session>(reader_.session());
+  SessionEpoch epoch;
+  while (reader.next(epoch)) session->epochs.push_back(std::move(epoch));
+  if (session->epochs.empty()) throw Error("no epoch between " + from.toString(1) + " and " + to.toString(1) + " when read again", config_.rover);
+  return session;
 }
 
 // The next chunk's start: the first epoch at or after start + stride. Where the data leave a gap
@@ -141,10 +173,11 @@ SolveRunReport ChunkedBatch::run() {
     std::optional<GpsTime> to;
     if (next) to = chunkLast - *next > 0.0 ? *next + 0.5 * (chunkLast - *next) : *next;
 
-    SolvedSpan span = solve(chunkStart, chunkLast);
+    SolvedSpan span = solve(takeChunk(chunkLast, next));
     std::vector<ArcPiece> pieces = arcPiecesOf(*span.problem, span.result);
     const int arcsBefore = sessionArcs;
     matchPieces(pending ? pending->text.pieces : std::vector<ArcPiece>{}, pieces, sessionArcs);
+    if (hooks_.afterMatching) hooks_.afterMatching(index, pieces);
     ChunkAgreement agreement;
     if (pending) agreement = compareIntegers(pending->text.pieces, pieces);
 
@@ -158,7 +191,7 @@ SolveRunReport ChunkedBatch::run() {
       span = SolvedSpan{};  // free the chunk before the joined solve
       pieces.clear();
       sessionArcs = pending->sessionArcsBefore;
-      SolvedSpan joined = solve(pending->start, chunkLast);
+      SolvedSpan joined = solve(readSpan(pending->start, chunkLast));
       std::vector<ArcPiece> joinedPieces = arcPiecesOf(*joined.problem, joined.result);
       matchPieces(committed, joinedPieces, sessionArcs);
       const ChunkAgreement withCommitted = compareIntegers(committed, joinedPieces);
@@ -205,8 +238,6 @@ SolveRunReport ChunkedBatch::run() {
       pending->sessionArcsBefore = arcsBefore;
     }
     if (last) break;
-    // Kept: the pending chunk's epochs (a joined solve may need them) and what follows.
-    while (!raw_.empty() && raw_.front().time - pending->start < 0.0) raw_.pop_front();
     chunkStart = *next;
     ++index;
   }
@@ -243,10 +274,22 @@ double wholeSessionLimit(const io::SolveConfig& config) {
   return config.chunkSeconds + 0.5 * (config.chunkSeconds - config.overlapSeconds);
 }
 
+bool readFirstChunk(SessionReader& reader, const io::SolveConfig& config, std::deque<SessionEpoch>& epochs,
+                    const io::ProgressFn& progress) {
+  SessionEpoch epoch;
+  while (epochs.empty() || epochs.back().time - epochs.front().time <= wholeSessionLimit(config)) {
+    if (!reader.next(epoch)) return true;
+    if (progress) progress("epochs", reader.pairsRead(), 0);
+    epochs.push_back(std::move(epoch));
+  }
+  return false;
+}
+
 SolveRunReport runChunkedSolve(SessionReader& reader, std::deque<SessionEpoch> epochs, const ImuSession* imu,
-                               const io::SolveConfig& config, WarningLog& warnings, const io::ProgressFn& progress) {
+                               const io::SolveConfig& config, WarningLog& warnings, const io::ProgressFn& progress,
+                               const ChunkedRunHooks& hooks) {
   if (epochs.empty()) throw Error("no epoch to solve", config.rover);
-  ChunkedBatch batch(reader, std::move(epochs), imu, config, warnings, progress);
+  ChunkedBatch batch(reader, std::move(epochs), imu, config, warnings, progress, hooks);
   return batch.run();
 }
 

@@ -341,6 +341,8 @@ bool SessionReader::next(SessionEpoch& out) {
   Session& session = session_;
   gnss::ObservationEpoch r, b;
   while (s.pairs->next(r, b)) {
+    if (options_.from && r.time - *options_.from < 0.0) continue;
+    if (options_.to && r.time - *options_.to > 0.0) return false;
     SessionEpoch epoch;
     epoch.time = r.time;
     epoch.baseAgeSeconds = s.pairs->lastBaseAge() > 0 ? s.pairs->lastBaseAge() : r.time - b.time;

@@ -118,16 +118,7 @@ SolveRunReport runSolve(const io::SolveConfig& config, WarningLog& warnings, con
   // is solved whole, a longer one goes on chunk by chunk from what was read.
   SessionReader reader(config, warnings);
   std::deque<SessionEpoch> epochs;
-  SessionEpoch epoch;
-  bool ended = false;
-  while (!ended && (epochs.empty() || epochs.back().time - epochs.front().time <= wholeSessionLimit(config))) {
-    if (reader.next(epoch)) {
-      if (progress) progress("epochs", reader.pairsRead(), 0);
-      epochs.push_back(std::move(epoch));
-    } else {
-      ended = true;
-    }
-  }
+  const bool ended = readFirstChunk(reader, config, epochs, progress);
   std::optional<ImuSession> imu;
   if (!config.imu.empty()) imu = readImuSession(config, warnings, progress);
   if (!ended) return runChunkedSolve(reader, std::move(epochs), imu ? &*imu : nullptr, config, warnings, progress);

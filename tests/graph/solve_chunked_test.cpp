@@ -175,6 +175,45 @@ TEST(SolveChunked, GapLongerThanAChunkIsACountedWarning) {
   EXPECT_EQ(report.fixedEpochs, report.epochs);
 }
 
+// Chunks that disagree: the test hook adds a cycle to one fixed integer that chunk 2 shares with
+// chunk 1; the two are read again as one span and solved as one, which replaces both (a counted
+// warning, rejoined_chunks 1, 3 chunks listed); the outputs stay right.
+TEST(SolveChunked, DisagreeingChunksAreSolvedAgainAsOne) {
+  const std::string sim = simulatedDrive();
+  const std::string dir = testSubfolder("solve");
+  writeFile(dir + "/solve.yaml", inputsOf(sim) + "chunk_s: 300\noverlap_s: 60\n");
+  const io::SolveConfig config = io::readSolveConfig(dir + "/solve.yaml");
+  WarningLog warnings;
+  warnings.setSink(nullptr);
+  graph::SessionReader reader(config, warnings);
+  std::deque<graph::SessionEpoch> epochs;
+  ASSERT_FALSE(graph::readFirstChunk(reader, config, epochs));
+  graph::ChunkedRunHooks hooks;
+  int changed = 0;
+  hooks.afterMatching = [&](int chunk, std::vector<graph::ArcPiece>& pieces) {
+    if (chunk != 2) return;
+    for (auto& p : pieces)
+      if (p.previousPiece >= 0 && p.fixedDd && p.ref != p.arc && changed == 0) *p.fixedDd += 1, ++changed;
+  };
+  const graph::SolveRunReport report = graph::runChunkedSolve(reader, std::move(epochs), nullptr, config, warnings, {}, hooks);
+  EXPECT_EQ(changed, 1);
+  EXPECT_EQ(warnings.counts().at(graph::kWarnChunksDisagree), 1u);
+  const std::string summary = summaryOf(config);
+  EXPECT_EQ(summaryNumber(summary, "rejoined_chunks"), 1);
+  EXPECT_NE(summary.find("\"joined\":true"), std::string::npos) << summary;
+  std::size_t chunks = 0;
+  for (auto at = summary.find("\"index\""); at != std::string::npos; at = summary.find("\"index\"", at + 1)) ++chunks;
+  EXPECT_EQ(chunks, 3u);
+  EXPECT_EQ(report.epochs, 897u);
+  EXPECT_EQ(report.fixedEpochs, 897u);
+  EXPECT_EQ(solutionOf(config).size(), 897u);
+  const io::AmbiguityScore dd = ddScore(config, sim);
+  std::cout << "after the joined solve: fixed DDs " << dd.fixedDd << ", wrong " << dd.wrong << "\n";
+  EXPECT_EQ(dd.wrong, 0u);
+  EXPECT_EQ(dd.unknown, 0u);
+  EXPECT_GE(dd.fixedDd, 40u);
+}
+
 // Unit: pieces continue across chunks with the offset of the repairs before their common epoch,
 // and a changed integer difference is found.
 TEST(ChunkArcs, OffsetsCarryRepairsAndDisagreementsAreFound) {

@@ -35,3 +35,9 @@ if(TARGET window_bench AND TARGET slipguard)
   target_compile_definitions(window_bench PRIVATE SLIPGUARD_BINARY="$<TARGET_FILE:slipguard>")
   add_dependencies(window_bench slipguard)
 endif()
+
+# chunked_bench runs slipguard (simulate, solve) and rnx2rtkp as child processes.
+if(TARGET chunked_bench AND TARGET slipguard)
+  target_compile_definitions(chunked_bench PRIVATE SLIPGUARD_BINARY="$<TARGET_FILE:slipguard>")
+  add_dependencies(chunked_bench slipguard)
+endif()

@@ -8,12 +8,14 @@
 // most half a stride (chunk_s - overlap_s) past a chunk's length, so the session's tail is never
 // a sliver. A session no longer than wholeSessionLimit is solved whole (solve_run.cpp). The
 // epochs come from one SessionReader, read once in time order (the pre-screens see the session
-// as the whole batch does), and are kept only from the oldest chunk that may still be solved
-// again: about two chunks and a half.
+// as the whole batch does); kept are the chunk being solved and what was read past it (its
+// overlap with the next chunk and the read-ahead that decides whether it is the last, half a
+// stride).
 //
 // Agreement: where a chunk's arcs continue the previous chunk's (graph/chunk_arcs.h), the
 // integer differences both fixed must be equal; where any differs, the two chunks' joined span
-// is solved again as one batch and replaces both (a counted warning kWarnChunksDisagree, and
+// is read again from the files (SessionReaderOptions from / to) and solved as one batch (twice
+// a chunk's memory) that replaces both (a counted warning kWarnChunksDisagree, and
 // summary.json's rejoined_chunks and the chunk's `joined`). A joined span is not joined again:
 // a later disagreement is a counted warning and its chunk's integers are kept.
 //
@@ -27,6 +29,7 @@
 // The IMU (imu: in the config) is read and fused whole as for the batch (readImuSession: ~56
 // bytes per sample, 40 MB for two hours at 100 Hz); each chunk's problem uses its span.
 #include "slipguard/core/warnings.h"
+#include "slipguard/graph/chunk_arcs.h"
 #include "slipguard/graph/imu_session.h"
 #include "slipguard/graph/session_observations.h"
 #include "slipguard/graph/solve_run.h"
@@ -34,6 +37,8 @@
 #include "slipguard/io/solve_config.h"
 
 #include <deque>
+#include <functional>
+#include <vector>
 
 namespace slipguard::graph {
 
@@ -44,10 +49,22 @@ inline constexpr const char* kWarnChunkWithoutData = "chunk_without_data";
 /// Sessions spanning at most this are solved whole: chunk_s + (chunk_s - overlap_s) / 2.
 double wholeSessionLimit(const io::SolveConfig& config);
 
+/// Reads `reader` into `epochs` until they span more than wholeSessionLimit (false) or the
+/// session ends (true: solve it whole).
+bool readFirstChunk(SessionReader& reader, const io::SolveConfig& config, std::deque<SessionEpoch>& epochs,
+                    const io::ProgressFn& progress = {});
+
+/// Test hook: sees (and may change) each chunk's pieces after they are matched to the previous
+/// chunk's and before they are compared (a test forces a disagreement to show the joined solve).
+struct ChunkedRunHooks {
+  std::function<void(int chunk, std::vector<ArcPiece>& pieces)> afterMatching;
+};
+
 /// Solves the session of `reader` chunk by chunk and writes the stitched outputs; `epochs` are
 /// those read so far (in time order; they span more than wholeSessionLimit). `imu`: the fused IMU
 /// of an IMU session, else null.
 SolveRunReport runChunkedSolve(SessionReader& reader, std::deque<SessionEpoch> epochs, const ImuSession* imu,
-                               const io::SolveConfig& config, WarningLog& warnings, const io::ProgressFn& progress);
+                               const io::SolveConfig& config, WarningLog& warnings, const io::ProgressFn& progress,
+                               const ChunkedRunHooks& hooks = {});
 
 }  // namespace slipguard::graph

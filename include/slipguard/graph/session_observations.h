@@ -148,6 +148,11 @@ struct SessionReaderOptions {
   /// as a real-time receiver: a satellite waits for its first one (counted warning
   /// kWarnAwaitingEphemeris), a newer toe is taken when it is broadcast, not before.
   bool realTimeEphemerides = false;
+  /// Only the rover epochs in [from, to] (a chunk of a chunked batch solved again, graph/
+  /// chunked_run.h): the epochs before `from` are paired and skipped without any processing (no
+  /// single-point solution, no pre-screen), next() ends after `to`; the files are still read in
+  /// order, one epoch at a time, so memory does not grow with what is skipped.
+  std::optional<GpsTime> from, to;
 };
 
 class SessionReader {
