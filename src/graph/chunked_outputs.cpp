@@ -37,7 +37,10 @@ ChunkText chunkTextOf(const SessionProblem& problem, const SmootherResult& resul
     const EpochSolution& e = result.epochs[static_cast<std::size_t>(k)];
     io::writePosRecord(pos, posRecordOf(e), io::PosFormat::LatLonHeight);
     writeStatesRow(st, e, result.imu);
-    text.epochs.push_back(e);
+  }
+  if (endEpoch > firstEpoch) {
+    text.counts = countEpochs(std::vector<EpochSolution>(result.epochs.begin() + firstEpoch, result.epochs.begin() + endEpoch));
+    text.epochs = static_cast<std::size_t>(endEpoch - firstEpoch);
   }
   std::vector<int> arcIds(pieces.size());
   for (std::size_t i = 0; i < pieces.size(); ++i) arcIds[i] = pieces[i].sessionArc;
@@ -75,8 +78,8 @@ ChunkText chunkTextOf(const SessionProblem& problem, const SmootherResult& resul
   r.from = from;
   r.to = to;
   r.epochs = states.size();
-  r.writtenEpochs = text.epochs.size();
-  r.fixedEpochs = countEpochs(text.epochs).fixed;
+  r.writtenEpochs = text.epochs;
+  r.fixedEpochs = text.counts.fixed;
   r.arcs = text.pieces.size();
   r.fixingReason = result.fixing.reason;
   r.converged = result.converged;
@@ -111,7 +114,11 @@ void ChunkedOutputs::commit(ChunkText chunk) {
   for (const auto& [k, v] : chunk.factors) factors_[k] += v;
   for (const auto& [k, v] : chunk.slipStatus) slipStatus_[k] += v;
   slipDecisions_ += chunk.slipDecisions;
-  epochs_.insert(epochs_.end(), chunk.epochs.begin(), chunk.epochs.end());
+  epochs_ += chunk.epochs;
+  counts_.fixed += chunk.counts.fixed;
+  counts_.floating += chunk.counts.floating;
+  counts_.codeOnly += chunk.counts.codeOnly;
+  counts_.bridged += chunk.counts.bridged;
   for (std::size_t i = 0; i < chunk.pieces.size(); ++i) {
     const ArcPiece& p = chunk.pieces[i];
     const auto [it, added] = rows_.try_emplace(p.sessionArc);
@@ -175,7 +182,7 @@ void ChunkedOutputs::finish(const Session& session, const WarningLog& warnings, 
       fixedDds += row.fixedDd.has_value();
     }
   }
-  const EpochCounts counts = countEpochs(epochs_);
+  const EpochCounts& counts = counts_;
   io::JsonObject factors, slips, starts, warningCounts, bands;
   for (const auto& [k, v] : factors_) factors.add(k, v);
   for (const auto& [k, v] : arcStarts_) starts.add(k, v);
@@ -220,7 +227,7 @@ void ChunkedOutputs::finish(const Session& session, const WarningLog& warnings, 
       .add("chunked", true)
       .add("chunk_s", config_.chunkSeconds)
       .add("overlap_s", config_.overlapSeconds)
-      .add("epochs", epochs_.size())
+      .add("epochs", epochs_)
       .add("base_position", basePositionSummary(session))
       .add("rover_epochs", session.roverEpochs)
       .add("paired_epochs", session.pairedEpochs)
@@ -229,9 +236,7 @@ void ChunkedOutputs::finish(const Session& session, const WarningLog& warnings, 
       .add("float_epochs", counts.floating)
       .add("code_only_epochs", counts.codeOnly)
       .add("imu_bridged_epochs", counts.bridged)
-      .add("fix_rate", epochs_.size() == counts.bridged
-                           ? 0.0
-                           : static_cast<double>(counts.fixed) / (epochs_.size() - counts.bridged))
+      .add("fix_rate", epochs_ == counts.bridged ? 0.0 : static_cast<double>(counts.fixed) / (epochs_ - counts.bridged))
       .add("converged", converged)
       .add("covariance_computed", covariance)
       .add("systems", config_.systems)

@@ -139,7 +139,7 @@ TEST(SolveConfig, BadInputNamesFileLineAndKey) {
 TEST(SolveConfig, ChunkKeys) {
   const std::string withBase = "rover: rover.obs\nbase: base.obs\nnav: brdc.nav\nbase_position: header\n";
   const SolveConfig d = readSolveConfig(setup(withBase) + "/solve.yaml");
-  EXPECT_DOUBLE_EQ(d.chunkSeconds, 3600.0);
+  EXPECT_DOUBLE_EQ(d.chunkSeconds, 1800.0);
   EXPECT_DOUBLE_EQ(d.overlapSeconds, 300.0);
   const SolveConfig c = readSolveConfig(setup(withBase + "chunk_s: 300\noverlap_s: 60\n") + "/solve.yaml");
   EXPECT_DOUBLE_EQ(c.chunkSeconds, 300.0);

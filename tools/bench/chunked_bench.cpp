@@ -4,7 +4,7 @@
 //   data/sim_static.yaml stretched to each of the hours asked (default 3 12; the IMU board cut to
 //   1 IMU at 10 Hz as solve_bench does: the solves are GNSS-only), 1 Hz G+E+C, simulated once
 //   into the work folder (kept: a rerun reuses it);
-//   slipguard solve with each chunk_s asked (default the config's default, 3600 s; overlap 300 s),
+//   slipguard solve with each chunk_s asked (default 1800 s, the config's default; overlap 300 s),
 //   the whole batch (chunk_s larger than the session; only up to --whole-max-hours, default 12:
 //   it needs ~0.36 GB per hour) and rnx2rtkp combined (data/rtklib_rtk.conf, navsys G+E+C).
 // Usage: chunked_bench [--hours 3,12,24] [--chunks 1800,3600] [--whole-max-hours H] [--work DIR]
@@ -47,7 +47,7 @@ void print(double hours, const Row& r, double rtklibSeconds) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::vector<double> hours{3, 12}, chunks{3600};
+  std::vector<double> hours{3, 12}, chunks{1800};
   double wholeMaxHours = 12;
   fs::path work;
   for (int i = 1; i + 1 < argc; i += 2) {

@@ -40,7 +40,8 @@ struct ChunkText {
   std::string pos, states, residuals, slips;
   std::vector<ArcPiece> pieces;          // matched (session arcs and offsets set)
   std::vector<std::size_t> writtenEpochs;  // per piece: its epochs inside the written span
-  std::vector<EpochSolution> epochs;       // the written epochs (for the totals; no rows)
+  EpochCounts counts;  // of the written epochs
+  std::size_t epochs = 0;
   std::map<std::string, std::size_t> factors, slipStatus;
   std::size_t slipDecisions = 0;
   ChunkRecord record;
@@ -62,8 +63,8 @@ class ChunkedOutputs {
               std::size_t rejoins);
 
   /// After finish(): the session's totals.
-  std::size_t epochs() const { return epochs_.size(); }
-  EpochCounts counts() const { return countEpochs(epochs_); }
+  std::size_t epochs() const { return epochs_; }
+  EpochCounts counts() const { return counts_; }
   std::size_t sessionArcs() const { return writtenArcs_; }
   std::size_t ddAmbiguities() const { return dds_; }
   std::size_t fixedAmbiguities() const { return fixedDds_; }
@@ -84,7 +85,8 @@ class ChunkedOutputs {
   bool imu_;
   std::unique_ptr<io::AtomicFile> pos_, states_, residuals_, ambiguities_, slips_, summary_;
   std::map<int, SessionArcRow> rows_;
-  std::vector<EpochSolution> epochs_;  // positions and qualities only matter for the totals
+  std::size_t epochs_ = 0;
+  EpochCounts counts_;
   std::map<std::string, std::size_t> factors_, slipStatus_, arcStarts_;
   std::size_t slipDecisions_ = 0, writtenArcs_ = 0, dds_ = 0, fixedDds_ = 0;
   std::vector<ChunkRecord> chunks_;

@@ -42,7 +42,7 @@ struct SolveConfig {
   double windowSeconds = 10.0;
   // Chunked batch (graph/chunked_run.h): a batch session longer than chunkSeconds is solved as
   // chunks of that length overlapping by overlapSeconds, stitched at the overlaps' middles.
-  double chunkSeconds = 3600.0;
+  double chunkSeconds = 1800.0;  // chunked_bench, 3 h static at 1 Hz: 270 MB peak (3600 s: 511 MB), the same time
   double overlapSeconds = 300.0;
   std::string systems = "GECJ";  // letters of the systems to difference
   int frequencies = 2;           // 1, 2 or 3 bands per system (as rnx2rtkp -f)
