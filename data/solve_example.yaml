@@ -22,6 +22,8 @@ imu_select: [0, 1, 2, 3]                 # IMU ids to fuse (default: all; [0] = 
                                          #   default: measured on the log's longest static stretch
 mode: batch                              # batch (the whole session as one problem) or window (fixed-lag, epoch by epoch: graph/window_run.h)
 window_s: 10                             # sliding-window length (window mode)
+chunk_s: 1800                            # batch: a longer session is solved as chunks of this length (s) ...
+overlap_s: 300                           #   ... overlapping by this (s, < chunk_s), stitched at the overlaps' middles
 systems: [G, E, C, J]                    # GPS, Galileo, BeiDou, QZSS; add R for GLONASS (float ambiguities only)
 frequencies: 2                           # bands per system, the first N both receivers track of:
                                          #   GPS/QZSS L1 L2 L5, Galileo E1 E5b E5a, BeiDou B1I B2I B3I, GLONASS G1 G2

@@ -183,7 +183,8 @@ void ChunkedOutputs::finish(const Session& session, const WarningLog& warnings, 
     }
   }
   const EpochCounts& counts = counts_;
-  io::JsonObject factors, slips, starts, warningCounts, bands;
+  io::JsonObject factors, slips, starts, warningCounts, bands, preScreens;
+  for (const auto& [k, v] : session.preScreenFlags) preScreens.add(k, v);
   for (const auto& [k, v] : factors_) factors.add(k, v);
   for (const auto& [k, v] : arcStarts_) starts.add(k, v);
   for (const auto& [k, v] : warnings.counts()) warningCounts.add(k, v);
@@ -232,6 +233,7 @@ void ChunkedOutputs::finish(const Session& session, const WarningLog& warnings, 
       .add("rover_epochs", session.roverEpochs)
       .add("paired_epochs", session.pairedEpochs)
       .add("epochs_without_dd", session.epochsWithoutDd)
+      .add("pre_screen_flags", preScreens)
       .add("fixed_epochs", counts.fixed)
       .add("float_epochs", counts.floating)
       .add("code_only_epochs", counts.codeOnly)
