@@ -24,6 +24,7 @@ mode: batch                              # batch (the whole session as one probl
 window_s: 10                             # sliding-window length (window mode)
 chunk_s: 1800                            # batch: a longer session is solved as chunks of this length (s) ...
 overlap_s: 300                           #   ... overlapping by this (s, < chunk_s), stitched at the overlaps' middles
+                                         #   (left out: 1800 epochs of the rover's interval, overlap a sixth of it)
 systems: [G, E, C, J]                    # GPS, Galileo, BeiDou, QZSS; add R for GLONASS (float ambiguities only)
 frequencies: 2                           # bands per system, the first N both receivers track of:
                                          #   GPS/QZSS L1 L2 L5, Galileo E1 E5b E5a, BeiDou B1I B2I B3I, GLONASS G1 G2

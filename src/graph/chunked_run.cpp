@@ -34,23 +34,24 @@ struct PendingChunk {
 class ChunkedBatch {
  public:
   ChunkedBatch(SessionReader& reader, std::deque<SessionEpoch> epochs, const ImuSession* imu,
-               const io::SolveConfig& config, WarningLog& warnings, const io::ProgressFn& progress,
+               const io::SolveConfig& config, double interval, WarningLog& warnings, const io::ProgressFn& progress,
                const ChunkedRunHooks& hooks)
-      : reader_(reader), raw_(std::move(epochs)), imu_(imu), config_(config), warnings_(warnings),
-        progress_(progress), hooks_(hooks), stride_(config.chunkSeconds - config.overlapSeconds),
-        outputs_(config, imu != nullptr) {
-    interval_ = reader.session().interval;
-    if (interval_ <= 0) {  // no INTERVAL in the header: the shortest step read (as SessionReader::finish)
-      interval_ = 1e9;
-      for (std::size_t k = 1; k < raw_.size(); ++k) interval_ = std::min(interval_, raw_[k].time - raw_[k - 1].time);
-      if (interval_ >= 1e9) interval_ = 1.0;
-    }
+      : reader_(reader), raw_(std::move(epochs)), imu_(imu), config_(withChunkPlan(config, interval)),
+        warnings_(warnings), progress_(progress), hooks_(hooks),
+        stride_(config_.chunkSeconds - config_.overlapSeconds), interval_(interval), outputs_(config_, imu != nullptr) {
+    // An IMU session solves only the epochs inside the IMU's span (as fitSessionToImu does for
+    // the whole batch): those outside are dropped as they are read, with the same warning.
+    std::deque<SessionEpoch> inside;
+    for (auto& e : raw_)
+      if (insideImuSpan(e)) inside.push_back(std::move(e));
+    raw_ = std::move(inside);
   }
 
   SolveRunReport run();
 
  private:
   void readUntil(const GpsTime& t);
+  bool insideImuSpan(const SessionEpoch& e);
   SolvedSpan solve(std::unique_ptr<Session> session);
   // The chunk ending at `last`, out of raw_ (what the next chunk, from `next`, needs stays there).
   std::unique_ptr<Session> takeChunk(const GpsTime& last, const std::optional<GpsTime>& next);
@@ -62,7 +63,7 @@ class ChunkedBatch {
   std::deque<SessionEpoch> raw_;  // epochs read, from the next chunk's start on
   bool ended_ = false;
   const ImuSession* imu_;
-  const io::SolveConfig& config_;
+  const io::SolveConfig config_;  // chunk_s and overlap_s resolved (withChunkPlan)
   WarningLog& warnings_;
   io::ProgressFn progress_;
   ChunkedRunHooks hooks_;
@@ -80,8 +81,15 @@ void ChunkedBatch::readUntil(const GpsTime& t) {
       break;
     }
     if (progress_) progress_("epochs", reader_.pairsRead(), 0);
-    raw_.push_back(std::move(epoch));
+    if (insideImuSpan(epoch)) raw_.push_back(std::move(epoch));
   }
+}
+
+bool ChunkedBatch::insideImuSpan(const SessionEpoch& e) {
+  if (!imu_ || (e.time - imu_->first() >= 0.0 && imu_->last() - e.time >= 0.0)) return true;
+  warnings_.warn(kWarnOutsideImuSpan, "GNSS epoch " + e.time.toString(1) + " is outside the IMU log's span " +
+                                          imu_->first().toString(1) + " to " + imu_->last().toString(1) + ": not solved");
+  return false;
 }
 
 SolvedSpan ChunkedBatch::solve(std::unique_ptr<Session> session) {
@@ -157,6 +165,10 @@ std::optional<GpsTime> ChunkedBatch::nextStart(const GpsTime& start, const GpsTi
 SolveRunReport ChunkedBatch::run() {
   const auto start = Clock::now();
   const double tail = config_.chunkSeconds + 0.5 * stride_;
+  while (raw_.size() < 2 && !ended_)  // an IMU session: its first epochs inside the IMU's span
+    readUntil(raw_.empty() ? GpsTime{} : raw_.back().time + 1e-6);
+  if (raw_.size() < 2)
+    throw Error("the IMU log overlaps fewer than two GNSS epochs of the session", config_.imu);
   GpsTime chunkStart = raw_.front().time;
   std::vector<ArcPiece> committed;  // the last committed chunk's pieces
   std::optional<PendingChunk> pending;
@@ -270,6 +282,25 @@ SolveRunReport ChunkedBatch::run() {
 
 }  // namespace
 
+double sessionInterval(const SessionReader& reader, const std::deque<SessionEpoch>& epochs) {
+  if (reader.session().interval > 0) return reader.session().interval;
+  double step = 1e9;  // no INTERVAL in the header: the shortest step read (as SessionReader::finish)
+  for (std::size_t k = 1; k < epochs.size(); ++k) step = std::min(step, epochs[k].time - epochs[k - 1].time);
+  return step < 1e9 && step > 0 ? step : 1.0;
+}
+
+io::SolveConfig withChunkPlan(const io::SolveConfig& config, double interval) {
+  io::SolveConfig c = config;
+  if (!(c.chunkSeconds > 0)) c.chunkSeconds = kChunkEpochs * interval;
+  if (c.overlapSeconds < 0) c.overlapSeconds = c.chunkSeconds / 6.0;
+  if (!(c.overlapSeconds < c.chunkSeconds))
+    throw Error("'overlap_s' (" + std::to_string(c.overlapSeconds) + " s) must be shorter than the chunk (" +
+                    std::to_string(c.chunkSeconds) + " s: " + std::to_string(kChunkEpochs) + " epochs of " +
+                    std::to_string(interval) + " s, or give chunk_s)",
+                config.path);
+  return c;
+}
+
 double wholeSessionLimit(const io::SolveConfig& config) {
   return config.chunkSeconds + 0.5 * (config.chunkSeconds - config.overlapSeconds);
 }
@@ -277,10 +308,12 @@ double wholeSessionLimit(const io::SolveConfig& config) {
 bool readFirstChunk(SessionReader& reader, const io::SolveConfig& config, std::deque<SessionEpoch>& epochs,
                     const io::ProgressFn& progress) {
   SessionEpoch epoch;
-  while (epochs.empty() || epochs.back().time - epochs.front().time <= wholeSessionLimit(config)) {
+  std::optional<double> limit;  // known from the second epoch on (the interval)
+  while (!limit || epochs.back().time - epochs.front().time <= *limit) {
     if (!reader.next(epoch)) return true;
     if (progress) progress("epochs", reader.pairsRead(), 0);
     epochs.push_back(std::move(epoch));
+    if (!limit && epochs.size() >= 2) limit = wholeSessionLimit(withChunkPlan(config, sessionInterval(reader, epochs)));
   }
   return false;
 }
@@ -289,7 +322,8 @@ SolveRunReport runChunkedSolve(SessionReader& reader, std::deque<SessionEpoch> e
                                const io::SolveConfig& config, WarningLog& warnings, const io::ProgressFn& progress,
                                const ChunkedRunHooks& hooks) {
   if (epochs.empty()) throw Error("no epoch to solve", config.rover);
-  ChunkedBatch batch(reader, std::move(epochs), imu, config, warnings, progress, hooks);
+  const double interval = sessionInterval(reader, epochs);
+  ChunkedBatch batch(reader, std::move(epochs), imu, config, interval, warnings, progress, hooks);
   return batch.run();
 }
 

@@ -148,12 +148,12 @@ SolveConfig readSolveConfig(const std::string& path) {
     c.overlapSeconds = yamlDouble(root, "overlap_s", path);
     if (!(c.overlapSeconds >= 0))
       throw Error("'overlap_s': must be 0 or more", path, lineOf(root["overlap_s"]));
+    // The chunks advance by chunk_s - overlap_s: an overlap as long as the chunk never advances.
+    if (root["chunk_s"] && !(c.overlapSeconds < c.chunkSeconds))
+      throw Error("'overlap_s' (" + std::to_string(c.overlapSeconds) + " s) must be shorter than 'chunk_s' (" +
+                      std::to_string(c.chunkSeconds) + " s)",
+                  path, lineOf(root["overlap_s"]));
   }
-  // The chunks advance by chunk_s - overlap_s: an overlap as long as the chunk never advances.
-  if (!(c.overlapSeconds < c.chunkSeconds))
-    throw Error("'overlap_s' (" + std::to_string(c.overlapSeconds) + " s) must be shorter than 'chunk_s' (" +
-                    std::to_string(c.chunkSeconds) + " s)",
-                path, lineOf(root[root["overlap_s"] ? "overlap_s" : "chunk_s"]));
   if (root["systems"]) {
     const YAML::Node s = root["systems"];
     if (!s.IsSequence() || s.size() == 0) throw Error("'systems': expected a list such as [G, E, C, J]", path, lineOf(s));

@@ -9,6 +9,7 @@
 // slip score is the same (33 detected, 33 repaired exactly, 19 false alarms all rejected).
 // Neighbouring chunks compared 66, 32, 34 / 57, 32, 34 integer differences, none disagreeing. Bad input: a 400 s gap (longer than a chunk) is a counted warning and the chunks
 // start again at the data.
+#include "slipguard/core/error.h"
 #include "slipguard/graph/chunk_arcs.h"
 #include "slipguard/graph/chunked_run.h"
 #include "slipguard/io/ambiguity_scoring.h"
@@ -212,6 +213,29 @@ TEST(SolveChunked, DisagreeingChunksAreSolvedAgainAsOne) {
   EXPECT_EQ(dd.wrong, 0u);
   EXPECT_EQ(dd.unknown, 0u);
   EXPECT_GE(dd.fixedDd, 40u);
+}
+
+// Unit: chunk_s left out is 1800 epochs of the rover's interval (a 1 h GEONET file at 30 s stays
+// whole), overlap_s a sixth of the chunk; an overlap not shorter than the chunk is an error.
+TEST(ChunkPlan, DefaultsFollowTheInterval) {
+  io::SolveConfig c;
+  c.path = "solve.yaml";
+  EXPECT_DOUBLE_EQ(graph::withChunkPlan(c, 1.0).chunkSeconds, 1800.0);
+  EXPECT_DOUBLE_EQ(graph::withChunkPlan(c, 1.0).overlapSeconds, 300.0);
+  EXPECT_DOUBLE_EQ(graph::withChunkPlan(c, 0.1).chunkSeconds, 180.0);
+  EXPECT_DOUBLE_EQ(graph::withChunkPlan(c, 30.0).chunkSeconds, 54000.0);
+  EXPECT_DOUBLE_EQ(graph::wholeSessionLimit(graph::withChunkPlan(c, 1.0)), 1800.0 + 750.0);
+  c.chunkSeconds = 600;
+  EXPECT_DOUBLE_EQ(graph::withChunkPlan(c, 0.1).overlapSeconds, 100.0);
+  c.chunkSeconds = 0;
+  c.overlapSeconds = 200;
+  try {
+    graph::withChunkPlan(c, 0.1);
+    ADD_FAILURE() << "an overlap of 200 s in a chunk of 180 s was accepted";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("'overlap_s' (200"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("solve.yaml"), std::string::npos) << e.what();
+  }
 }
 
 // Unit: pieces continue across chunks with the offset of the repairs before their common epoch,

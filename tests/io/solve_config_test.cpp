@@ -139,8 +139,8 @@ TEST(SolveConfig, BadInputNamesFileLineAndKey) {
 TEST(SolveConfig, ChunkKeys) {
   const std::string withBase = "rover: rover.obs\nbase: base.obs\nnav: brdc.nav\nbase_position: header\n";
   const SolveConfig d = readSolveConfig(setup(withBase) + "/solve.yaml");
-  EXPECT_DOUBLE_EQ(d.chunkSeconds, 1800.0);
-  EXPECT_DOUBLE_EQ(d.overlapSeconds, 300.0);
+  EXPECT_DOUBLE_EQ(d.chunkSeconds, 0.0);     // left out: 1800 epochs (graph/chunked_run.h)
+  EXPECT_DOUBLE_EQ(d.overlapSeconds, -1.0);  // left out: a sixth of the chunk
   const SolveConfig c = readSolveConfig(setup(withBase + "chunk_s: 300\noverlap_s: 60\n") + "/solve.yaml");
   EXPECT_DOUBLE_EQ(c.chunkSeconds, 300.0);
   EXPECT_DOUBLE_EQ(c.overlapSeconds, 60.0);
@@ -151,7 +151,7 @@ TEST(SolveConfig, ChunkKeys) {
   EXPECT_NE(e.find("'overlap_s' (300"), std::string::npos) << e;
   EXPECT_NE(e.find("shorter than 'chunk_s'"), std::string::npos) << e;
   EXPECT_NE(e.find("solve.yaml:6"), std::string::npos) << e;
-  EXPECT_NE(errorOf(withBase + "chunk_s: 200\n").find("shorter than 'chunk_s' (200"), std::string::npos);
+  EXPECT_EQ(errorOf(withBase + "chunk_s: 200\n"), "");  // its overlap: a sixth of it
 }
 
 }  // namespace

@@ -1,5 +1,6 @@
 #pragma once
-// The chunked batch (issue 25): a batch session longer than one chunk is solved as overlapping
+// The chunked batch (issue 25): a batch session longer than one chunk (chunk_s; left out: 1800
+// epochs of the rover's interval, 30 min at 1 Hz) is solved as overlapping
 // chunks, each a full batch (slip stage, fixing, holds: batch_smoother.h) of its own, so the
 // memory is set by the chunk, not the session.
 //
@@ -46,7 +47,16 @@ inline constexpr const char* kWarnChunksDisagree = "chunk_integers_disagree";
 inline constexpr const char* kWarnChunkGap = "chunk_overlap_without_data";
 inline constexpr const char* kWarnChunkWithoutData = "chunk_without_data";
 
-/// Sessions spanning at most this are solved whole: chunk_s + (chunk_s - overlap_s) / 2.
+/// chunk_s left out: this many epochs of the rover's interval (graph memory grows with epochs).
+inline constexpr int kChunkEpochs = 1800;
+/// The rover's interval: the header's INTERVAL, else the shortest step among `epochs`, else 1 s.
+double sessionInterval(const SessionReader& reader, const std::deque<SessionEpoch>& epochs);
+/// `config` with chunk_s (0: kChunkEpochs x interval) and overlap_s (negative: a sixth of the
+/// chunk) resolved; throws slipguard::Error (naming the config) for an overlap not shorter than
+/// the chunk.
+io::SolveConfig withChunkPlan(const io::SolveConfig& config, double interval);
+/// Sessions spanning at most this are solved whole: chunk_s + (chunk_s - overlap_s) / 2 (of a
+/// resolved config).
 double wholeSessionLimit(const io::SolveConfig& config);
 
 /// Reads `reader` into `epochs` until they span more than wholeSessionLimit (false) or the

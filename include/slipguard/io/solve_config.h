@@ -42,8 +42,11 @@ struct SolveConfig {
   double windowSeconds = 10.0;
   // Chunked batch (graph/chunked_run.h): a batch session longer than chunkSeconds is solved as
   // chunks of that length overlapping by overlapSeconds, stitched at the overlaps' middles.
-  double chunkSeconds = 1800.0;  // chunked_bench, 3 h static at 1 Hz: 270 MB peak (3600 s: 511 MB), the same time
-  double overlapSeconds = 300.0;
+  // 0 (chunk_s left out): 1800 epochs of the rover's interval (1800 s at 1 Hz: chunked_bench, 3 h
+  // static, 270 MB peak vs 511 MB at 3600 s, the same time; 180 s at 10 Hz; 15 h at 30 s);
+  // negative (overlap_s left out): a sixth of the chunk.
+  double chunkSeconds = 0.0;
+  double overlapSeconds = -1.0;
   std::string systems = "GECJ";  // letters of the systems to difference
   int frequencies = 2;           // 1, 2 or 3 bands per system (as rnx2rtkp -f)
   double elevationMaskDeg = 15.0;
