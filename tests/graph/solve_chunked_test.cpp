@@ -7,8 +7,9 @@
 // chunk 0 keeps new arcs that the whole batch repairs, so there are more arcs and more DDs); the
 // 19 / 39 arcs both have with the same span and the same reference hold the same integer; the
 // slip score is the same (33 detected, 33 repaired exactly, 19 false alarms all rejected).
-// Neighbouring chunks compared 66, 32, 34 / 57, 32, 34 integer differences, none disagreeing. Bad input: a 400 s gap (longer than a chunk) is a counted warning and the chunks
-// start again at the data.
+// Neighbouring chunks compared 66, 32, 34 / 57, 32, 34 integer differences, none disagreeing.
+// Bad input: a 400 s gap (longer than a chunk) is a counted warning and the chunks start again at
+// the data; an IMU log that ends early drops the epochs after it (counted).
 #include "slipguard/core/error.h"
 #include "slipguard/graph/chunk_arcs.h"
 #include "slipguard/graph/chunked_run.h"
@@ -21,6 +22,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
 #include <iostream>
 #include <map>
 #include <regex>
@@ -174,6 +176,41 @@ TEST(SolveChunked, GapLongerThanAChunkIsACountedWarning) {
   EXPECT_EQ(report.epochs, solutionOf(config).size());
   EXPECT_EQ(report.epochs, 901u - 400u);  // the overpasses replaced by the gap
   EXPECT_EQ(report.fixedEpochs, report.epochs);
+}
+
+// An IMU log that stops early (cut at 700 s of the 900 s drive): the GNSS epochs after it are
+// dropped with the whole batch's counted warning as they are read, and the chunks cover the rest.
+TEST(SolveChunked, ImuLogEndingEarlyDropsTheEpochsAfterIt) {
+  const std::string sim = simulatedDrive();
+  const std::string dir = testSubfolder("solve");
+  {
+    std::ifstream in(sim + "/imu.csv");
+    std::ofstream out(dir + "/imu_short.csv");
+    double first = -1;
+    for (std::string line; std::getline(in, line);) {
+      if (line.empty() || line[0] == '#' || line.rfind("gpst", 0) == 0) {
+        out << line << '\n';
+        continue;
+      }
+      const double t = std::stod(line.substr(0, line.find(',')));
+      if (first < 0) first = t;
+      if (t - first > 700.0) break;
+      out << line << '\n';
+    }
+  }
+  writeFile(dir + "/solve.yaml", inputsOf(sim) + "imu: " + dir + "/imu_short.csv\ncluster: " + sim +
+                                     "/cluster.yaml\nchunk_s: 300\noverlap_s: 60\n");
+  const io::SolveConfig config = io::readSolveConfig(dir + "/solve.yaml");
+  WarningLog warnings;
+  warnings.setSink(nullptr);
+  const graph::SolveRunReport report = graph::runSolve(config, warnings);
+  const std::size_t dropped = warnings.counts().at(graph::kWarnOutsideImuSpan);
+  std::cout << "epochs solved " << report.epochs << " (" << report.bridgedEpochs << " IMU-only), fixed "
+            << report.fixedEpochs << ", dropped " << dropped << "\n";
+  EXPECT_EQ(dropped, 200u);  // the rover epochs from 701 s to 900 s
+  EXPECT_EQ(report.epochs, solutionOf(config).size());
+  EXPECT_EQ(report.epochs - report.bridgedEpochs, 897u - dropped);
+  EXPECT_EQ(report.fixedEpochs, report.epochs - report.bridgedEpochs);
 }
 
 // Chunks that disagree: the test hook adds a cycle to one fixed integer that chunk 2 shares with
