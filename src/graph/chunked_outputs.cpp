@@ -35,7 +35,7 @@ ChunkText chunkTextOf(const SessionProblem& problem, const SmootherResult& resul
   std::ostringstream pos, st, res, slips;
   for (int k = firstEpoch; k < endEpoch; ++k) {
     const EpochSolution& e = result.epochs[static_cast<std::size_t>(k)];
-    io::writePosRecord(pos, posRecordOf(e), io::PosFormat::LatLonHeight);
+    io::writePosRecord(pos, posRecordOf(e, problem.session().roverDeltaHen), io::PosFormat::LatLonHeight);
     writeStatesRow(st, e, result.imu);
   }
   if (endEpoch > firstEpoch) {
@@ -88,7 +88,8 @@ ChunkText chunkTextOf(const SessionProblem& problem, const SmootherResult& resul
   return text;
 }
 
-ChunkedOutputs::ChunkedOutputs(const io::SolveConfig& config, bool imu) : config_(config), imu_(imu) {
+ChunkedOutputs::ChunkedOutputs(const io::SolveConfig& config, const Session& session, bool imu)
+    : config_(config), imu_(imu) {
   io::ensureDirectory(config.outputDir);
   const std::filesystem::path dir(config.outputDir);
   pos_ = std::make_unique<io::AtomicFile>((dir / "solution.pos").string());
@@ -97,7 +98,7 @@ ChunkedOutputs::ChunkedOutputs(const io::SolveConfig& config, bool imu) : config
   ambiguities_ = std::make_unique<io::AtomicFile>((dir / "ambiguities.csv").string());
   slips_ = std::make_unique<io::AtomicFile>((dir / "slips.csv").string());
   summary_ = std::make_unique<io::AtomicFile>((dir / "summary.json").string());
-  std::vector<std::string> header = solutionPosHeader(imu, config);
+  std::vector<std::string> header = solutionPosHeader(imu, config, session.roverDeltaHen);
   header.push_back("chunks    : " + std::to_string(config.chunkSeconds) + " s, overlap " +
                    std::to_string(config.overlapSeconds) + " s, stitched at the overlaps' middles");
   io::writePosHeader(pos_->stream(), io::PosFormat::LatLonHeight, header);
@@ -230,6 +231,7 @@ void ChunkedOutputs::finish(const Session& session, const WarningLog& warnings, 
       .add("overlap_s", config_.overlapSeconds)
       .add("epochs", epochs_)
       .add("base_position", basePositionSummary(session))
+      .add("solution_point", solutionPointSummary(session))
       .add("rover_epochs", session.roverEpochs)
       .add("paired_epochs", session.pairedEpochs)
       .add("epochs_without_dd", session.epochsWithoutDd)

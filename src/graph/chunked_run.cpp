@@ -38,7 +38,7 @@ class ChunkedBatch {
                const ChunkedRunHooks& hooks)
       : reader_(reader), raw_(std::move(epochs)), imu_(imu), config_(withChunkPlan(config, interval)),
         warnings_(warnings), progress_(progress), hooks_(hooks),
-        stride_(config_.chunkSeconds - config_.overlapSeconds), interval_(interval), outputs_(config_, imu != nullptr) {
+        stride_(config_.chunkSeconds - config_.overlapSeconds), interval_(interval), outputs_(config_, reader.session(), imu != nullptr) {
     // An IMU session solves only the epochs inside the IMU's span (as fitSessionToImu does for
     // the whole batch): those outside are dropped as they are read, with the same warning.
     std::deque<SessionEpoch> inside;

@@ -36,6 +36,12 @@ if(TARGET window_bench AND TARGET slipguard)
   add_dependencies(window_bench slipguard)
 endif()
 
+# campaign_bench runs slipguard (simulate, campaign -j 1 / -j 2) as child processes.
+if(TARGET campaign_bench AND TARGET slipguard)
+  target_compile_definitions(campaign_bench PRIVATE SLIPGUARD_BINARY="$<TARGET_FILE:slipguard>")
+  add_dependencies(campaign_bench slipguard)
+endif()
+
 # chunked_bench runs slipguard (simulate, solve) and rnx2rtkp as child processes.
 if(TARGET chunked_bench AND TARGET slipguard)
   target_compile_definitions(chunked_bench PRIVATE SLIPGUARD_BINARY="$<TARGET_FILE:slipguard>")

@@ -53,8 +53,9 @@ ChunkText chunkTextOf(const SessionProblem& problem, const SmootherResult& resul
 
 class ChunkedOutputs {
  public:
-  /// Opens the six files in config.outputDir (their temporaries) and writes their headers.
-  ChunkedOutputs(const io::SolveConfig& config, bool imu);
+  /// Opens the six files in config.outputDir (their temporaries) and writes their headers
+  /// (`session`: the reader's, for the .pos point).
+  ChunkedOutputs(const io::SolveConfig& config, const Session& session, bool imu);
   /// Appends a chunk's rows.
   void commit(ChunkText chunk);
   /// ambiguities.csv and summary.json, then every file renamed onto its name. `session` is the

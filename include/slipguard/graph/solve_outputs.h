@@ -27,12 +27,18 @@ struct SolveTimings {
 
 /// The ENU (rows e, n, u) covariance of an epoch's position.
 Eigen::Matrix3d enuCovariance(const EpochSolution& e);
-/// The solution.pos row of an epoch (the ratio only where fixed).
-io::PosRecord posRecordOf(const EpochSolution& e);
+/// The solution.pos row of an epoch (the ratio only where fixed), at the rover's marker: the
+/// epoch's ARP less the antenna offset `roverDeltaHen` (up, east, north; Session::roverDeltaHen).
+io::PosRecord posRecordOf(const EpochSolution& e, const Eigen::Vector3d& roverDeltaHen);
+/// The .pos header line that says which point the rows are.
+std::string solutionPointLine(const Eigen::Vector3d& roverDeltaHen);
+/// summary.json's `solution_point`: marker or ARP, and both ends' antenna offsets.
+io::JsonObject solutionPointSummary(const Session& session);
 
-/// The .pos header lines (program, inputs, mode, options).
-std::vector<std::string> solutionPosHeader(bool imu, const io::SolveConfig& config);
-void writeSolutionPos(std::ostream& out, const SmootherResult& result, const io::SolveConfig& config);
+/// The .pos header lines (program, inputs, the point, mode, options).
+std::vector<std::string> solutionPosHeader(bool imu, const io::SolveConfig& config, const Eigen::Vector3d& roverDeltaHen);
+void writeSolutionPos(std::ostream& out, const SmootherResult& result, const io::SolveConfig& config,
+                      const Eigen::Vector3d& roverDeltaHen);
 // Each file's header line and rows, for writers that put rows of several problems into one
 // file (the chunked batch, graph/chunked_run.h); the write*Csv functions are header + all rows.
 void writeStatesHeader(std::ostream& out, bool imu);

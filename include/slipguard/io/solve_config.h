@@ -33,6 +33,9 @@ struct SolveConfig {
   // give one.
   std::string antex;
   std::string roverAntenna, baseAntenna;  // empty: the header's
+  // ANTENNA: DELTA H/E/N (m: up, east, north of the ARP from the marker) of each end, replacing
+  // its header's (a pole height the header does not carry; [0, 0, 0] writes the rover's ARP).
+  std::optional<Eigen::Vector3d> roverDeltaHen, baseDeltaHen;
   std::string imu, cluster;                         // empty: GNSS-only
   std::vector<int> imuSelect;                       // empty: every IMU of the cluster
   std::string imuNoise;  // noise model YAML (`fuse --noise`); empty: from the log's static stretches
@@ -76,5 +79,8 @@ struct SolveConfig {
 /// and the key for a missing input, an unknown key, a wrong type or a value out of range, and
 /// for an input file that does not exist.
 SolveConfig readSolveConfig(const std::string& path);
+
+/// A key readSolveConfig knows (for files that carry solve keys of their own: campaign manifests).
+bool isSolveConfigKey(const std::string& key);
 
 }  // namespace slipguard::io
