@@ -42,6 +42,12 @@ if(TARGET campaign_bench AND TARGET slipguard)
   add_dependencies(campaign_bench slipguard)
 endif()
 
+# stream_latency_bench runs str2str casters and slipguard solve on their streams as child processes.
+if(TARGET stream_latency_bench AND TARGET slipguard)
+  target_compile_definitions(stream_latency_bench PRIVATE SLIPGUARD_BINARY="$<TARGET_FILE:slipguard>")
+  add_dependencies(stream_latency_bench slipguard)
+endif()
+
 # chunked_bench runs slipguard (simulate, solve) and rnx2rtkp as child processes.
 if(TARGET chunked_bench AND TARGET slipguard)
   target_compile_definitions(chunked_bench PRIVATE SLIPGUARD_BINARY="$<TARGET_FILE:slipguard>")
