@@ -88,7 +88,7 @@ bool isSolveConfigKey(const std::string& key) {
   static const std::set<std::string> known{
       "rover", "base", "nav", "base_position", "base_position_ecef", "base_position_llh", "antex", "rover_antenna", "base_antenna", "rover_antenna_delta_hen",
       "base_antenna_delta_hen", "imu", "cluster", "imu_select", "imu_noise", "mode",
-      "window_s", "systems", "frequencies", "elevation_mask_deg", "output_dir", "code_sigma_m", "carrier_sigma_m",
+      "window_s", "chunk_s", "overlap_s", "systems", "frequencies", "elevation_mask_deg", "output_dir", "code_sigma_m", "carrier_sigma_m",
       "doppler_sigma_mps", "motion_q_horizontal", "motion_q_vertical", "max_gap_s", "ratio_threshold",
       "min_success_rate", "min_fixed_ambiguities", "min_fixed_per_epoch", "max_fixed_sigma_m", "max_iterations",
       "max_imu_bridge_s", "slip_repair", "slip_false_alarm", "max_slip_repair_gap_s", "rover_format", "base_format",
@@ -222,6 +222,17 @@ SolveConfig readSolveConfig(const std::string& path) {
     c.troposphere = yamlString(root, "troposphere", path);
     if (c.troposphere != "auto" && c.troposphere != "model" && c.troposphere != "estimate")
       throw Error("'troposphere': expected auto, model or estimate, got '" + c.troposphere + "'", path, lineOf(root["troposphere"]));
+  }
+  c.chunkSeconds = positive(root, "chunk_s", path, c.chunkSeconds);
+  if (root["overlap_s"]) {
+    c.overlapSeconds = yamlDouble(root, "overlap_s", path);
+    if (!(c.overlapSeconds >= 0))
+      throw Error("'overlap_s': must be 0 or more", path, lineOf(root["overlap_s"]));
+    // The chunks advance by chunk_s - overlap_s: an overlap as long as the chunk never advances.
+    if (root["chunk_s"] && !(c.overlapSeconds < c.chunkSeconds))
+      throw Error("'overlap_s' (" + std::to_string(c.overlapSeconds) + " s) must be shorter than 'chunk_s' (" +
+                      std::to_string(c.chunkSeconds) + " s)",
+                  path, lineOf(root["overlap_s"]));
   }
   if (root["systems"]) {
     const YAML::Node s = root["systems"];

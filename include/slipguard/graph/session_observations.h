@@ -158,6 +158,11 @@ struct SessionReaderOptions {
   /// NTRIP streams: the GGA sentence sent upstream every gga_interval_s (called on the
   /// streams' threads; "" sends none yet).
   std::function<std::string()> gga;
+  /// Only the rover epochs in [from, to] (a chunk of a chunked batch solved again, graph/
+  /// chunked_run.h): the epochs before `from` are paired and skipped without any processing (no
+  /// single-point solution, no pre-screen), next() ends after `to`; the files are still read in
+  /// order, one epoch at a time, so memory does not grow with what is skipped.
+  std::optional<GpsTime> from, to;
 };
 
 class SessionReader {

@@ -56,6 +56,13 @@ struct SolveConfig {
   // What to solve.
   std::string mode = "batch";     // batch | window
   double windowSeconds = 10.0;
+  // Chunked batch (graph/chunked_run.h): a batch session longer than chunkSeconds is solved as
+  // chunks of that length overlapping by overlapSeconds, stitched at the overlaps' middles.
+  // 0 (chunk_s left out): 1800 epochs of the rover's interval (1800 s at 1 Hz: chunked_bench, 3 h
+  // static, 270 MB peak vs 511 MB at 3600 s, the same time; 180 s at 10 Hz; 15 h at 30 s);
+  // negative (overlap_s left out): a sixth of the chunk.
+  double chunkSeconds = 0.0;
+  double overlapSeconds = -1.0;
   std::string systems = "GECJ";  // letters of the systems to difference
   int frequencies = 2;           // 1, 2 or 3 bands per system (as rnx2rtkp -f)
   double elevationMaskDeg = 15.0;
