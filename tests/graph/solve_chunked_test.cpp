@@ -31,15 +31,12 @@
 namespace slipguard::test {
 namespace {
 
+// The drive, simulated into the running test's own scratch folder (ctest runs the tests of this
+// suite in parallel processes: one shared folder would be removed under another's feet).
 std::string simulatedDrive() {
-  static const std::string dir = [] {
-    const std::string d = std::filesystem::temp_directory_path() / "slipguard_tests" / "SolveChunked.sim";
-    std::filesystem::remove_all(d);
-    std::filesystem::create_directories(d);
-    sim::runSimulation(sim::loadScenario(std::string(SLIPGUARD_SOURCE_DIR) + "/data/sim_drive_long.yaml"), d);
-    return d;
-  }();
-  return dir;
+  const std::string d = testSubfolder("sim");
+  sim::runSimulation(sim::loadScenario(std::string(SLIPGUARD_SOURCE_DIR) + "/data/sim_drive_long.yaml"), d);
+  return d;
 }
 
 std::string inputsOf(const std::string& sim) {
