@@ -250,6 +250,20 @@ std::vector<std::string> inputFilesOf(const io::SolveConfig& config) {
   return files;
 }
 
+io::JsonObject& addSessionCounts(io::JsonObject& j, const Session& session, const io::JsonObject& preScreens,
+                                 const EpochCounts& counts) {
+  return j.add("base_position", basePositionSummary(session))
+      .add("solution_point", solutionPointSummary(session))
+      .add("rover_epochs", session.roverEpochs)
+      .add("paired_epochs", session.pairedEpochs)
+      .add("epochs_without_dd", session.epochsWithoutDd)
+      .add("pre_screen_flags", preScreens)
+      .add("fixed_epochs", counts.fixed)
+      .add("float_epochs", counts.floating)
+      .add("code_only_epochs", counts.codeOnly)
+      .add("imu_bridged_epochs", counts.bridged);
+}
+
 io::JsonObject basePositionSummary(const Session& session) {
   io::JsonObject j;
   j.add("source", session.basePositionSource)
@@ -314,17 +328,8 @@ io::JsonObject solveSummary(const Session& session, const SessionProblem& proble
       .add("total_s", timings.totalSeconds);
   io::JsonObject j;
   j.add("mode", config.mode)
-      .add("epochs", result.epochs.size())
-      .add("base_position", basePositionSummary(session))
-      .add("solution_point", solutionPointSummary(session))
-      .add("rover_epochs", session.roverEpochs)
-      .add("paired_epochs", session.pairedEpochs)
-      .add("epochs_without_dd", session.epochsWithoutDd)
-      .add("pre_screen_flags", preScreens)
-      .add("fixed_epochs", counts.fixed)
-      .add("float_epochs", counts.floating)
-      .add("code_only_epochs", counts.codeOnly)
-      .add("imu_bridged_epochs", counts.bridged)
+      .add("epochs", result.epochs.size());
+  addSessionCounts(j, session, preScreens, counts)
       .add("fix_rate", result.epochs.size() == counts.bridged
                            ? 0.0
                            : static_cast<double>(counts.fixed) / (result.epochs.size() - counts.bridged))

@@ -65,6 +65,10 @@ std::vector<std::string> inputFilesOf(const io::SolveConfig& config);
 /// summary.json's `base_position`: the position used, where it came from (config or header) and
 /// its distance from the base's own single-point solution (SessionReader's check).
 io::JsonObject basePositionSummary(const Session& session);
+/// summary.json's session block shared by the whole and the chunked batch: base_position,
+/// solution_point, the reader's epoch counts, pre_screen_flags and the epochs by quality.
+io::JsonObject& addSessionCounts(io::JsonObject& j, const Session& session, const io::JsonObject& preScreens,
+                                 const EpochCounts& counts);
 /// summary.json "antennas" (written only with antex: in the config): the ANTEX file, each end's
 /// antenna as asked for and the file's entry used ("" where none: no correction at that end).
 io::JsonObject antennaSummary(const Session& session, const io::SolveConfig& config);
