@@ -74,6 +74,10 @@ TEST(CompressedInputs, InjectSlipsOnAGzipInput) {
                                  "/b.obs --truth-out " + out + "/b.csv" + how, &log), 0) << log;
   const std::string a = test::readFile(out + "/a.obs");
   ASSERT_FALSE(a.empty());
-  EXPECT_EQ(a, test::readFile(out + "/b.obs"));
+  // The same file but for the header's PGM / RUN BY / DATE, the wall-clock time of each run (two
+  // runs may straddle a second).
+  const std::string runLine = "slipguard inject";
+  EXPECT_NE(a.find(runLine), std::string::npos);
+  EXPECT_EQ(withoutLinesStarting(a, runLine), withoutLinesStarting(test::readFile(out + "/b.obs"), runLine));
   EXPECT_EQ(test::readFile(out + "/a.csv"), test::readFile(out + "/b.csv"));
 }
